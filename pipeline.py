@@ -34,6 +34,7 @@ STAGE_MODULES: tuple[str, ...] = (
     "cadfem.cli.inspect",
     "mbs.cli.simulate",
     "mbs.cli.eigen",
+    "mbs.cli.sweep",
     "cadfem.cli.run",
 )
 
