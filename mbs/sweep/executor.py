@@ -112,7 +112,7 @@ class DaskExecutor:
         return self._client.submit(fn, *args, pure=False)
 
     def as_completed(self, futures: Iterable[Any]) -> Iterator[Any]:
-        return iter(self._distributed.as_completed(list(futures)))
+        return iter(self._distributed.as_completed(list(futures), loop=self._client.loop))
 
     def close(self) -> None:
         self._client.close()
