@@ -166,3 +166,33 @@ def test_cli_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str
                           "--out", str(tmp_path)]) == 2
     assert "tcp://HOST:PORT" in capsys.readouterr().err
     assert not (tmp_path / "sweep.json").exists()
+
+
+def test_cli_missing_case_module_is_refused_before_running(tmp_path: Path,
+                                                           capsys: pytest.CaptureFixture[str]) -> None:
+    assert pipeline.main(["sweep", "mbs.no_such_module:sweep_case", "--param", "a=1,2",
+                          "--out", str(tmp_path)]) == 2
+    assert "not available" in capsys.readouterr().err
+    assert not (tmp_path / "sweep.csv").exists()
+
+
+def test_categorical_first_parameter_and_plain_progress(tmp_path: Path) -> None:
+    import io
+
+    from mbs.sweep.output import write_sweep
+    from mbs.sweep.progress import Progress
+
+    params = parse_params(["load=tip,uniform", "L-m=1,2"])
+    grid = case_grid(params, {})
+    stream = io.StringIO()
+    progress = Progress(len(grid), stream=stream, use_tqdm=False)
+    ex = LocalExecutor(1)
+    try:
+        res = run_sweep("beam", BEAM, params, {}, grid, ex, on_done=progress)
+    finally:
+        ex.close()
+    lines = stream.getvalue().splitlines()
+    assert len(lines) == 4 and lines[-1].startswith("[4/4] case ") and all(" ok " in ln for ln in lines)
+    files = write_sweep(tmp_path, res)
+    assert [f.name for f in files] == ["sweep.csv", "sweep.json", "sweep.png"]
+    assert files[2].read_bytes()[:4] == b"\x89PNG"

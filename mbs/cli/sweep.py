@@ -43,7 +43,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def handler(args: argparse.Namespace) -> int:
-    from mbs.sweep.cases import case_target
+    from mbs.sweep.cases import case_target, resolve_case
     from mbs.sweep.executor import make_executor
     from mbs.sweep.grammar import case_grid, parse_fixed, parse_params
     from mbs.sweep.output import write_sweep
@@ -51,6 +51,7 @@ def handler(args: argparse.Namespace) -> int:
     from mbs.sweep.run import run_sweep
 
     target = case_target(args.case)
+    resolve_case(target)  # a missing case module is bad input, before any worker starts
     params = parse_params(args.param)
     fixed = parse_fixed(args.fixed)
     grid = case_grid(params, fixed)
