@@ -24,6 +24,7 @@ class Progress:
             except ImportError:
                 tqdm = None
             if tqdm is not None:
+                tqdm.monitor_interval = 0  # no monitor thread: worker processes may be forked later
                 self._bar = tqdm(total=total, file=self.stream, unit="case", desc="sweep")
 
     def __call__(self, res: CaseResult, done: int, total: int) -> None:
