@@ -44,9 +44,8 @@ def test_dask_sweep_matches_the_analytical_and_the_local_results(cluster, tmp_pa
     # one code path: the local executor gives the same table
     assert pipeline.main([*argv, "--workers", "1", "--out", str(tmp_path / "local")]) == 1
     local_doc = json.loads((tmp_path / "local" / "sweep.json").read_text())
-    strip = lambda doc: [{k: c[k] for k in ("index", "params", "outputs", "status", "error")}  # noqa: E731
-                         for c in doc["cases"]]
-    assert strip(dask_doc) == strip(local_doc)
+    keys = ("index", "params", "outputs", "status", "error")
+    assert [{k: c[k] for k in keys} for c in dask_doc["cases"]] == [{k: c[k] for k in keys} for c in local_doc["cases"]]
 
 
 def test_identical_cases_are_separate_runs(cluster) -> None:  # type: ignore[no-untyped-def]

@@ -13,7 +13,6 @@ Cases run in local worker processes (``--workers N``, default min(cores, cases))
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from cadfem.cli.common import add_out_arg, print_table
 

@@ -53,7 +53,7 @@ def _is_int_literal(text: str) -> bool:
 
 def _fmt(value: float, as_int: bool) -> str:
     if as_int:
-        return str(int(round(value)))
+        return str(round(value))
     text = format(value, ".12g")
     return "0" if text == "-0" else text
 
@@ -90,7 +90,7 @@ def expand_values(spec: str, *, option: str = "--param", name: str = "") -> list
         span = (stop - start) / step
         if span < -1e-9:
             raise InputError(f"{option} {label!r}: step {parts[2]} points away from stop {parts[1]}")
-        count = int(math.floor(span + 1e-9)) + 1
+        count = math.floor(span + 1e-9) + 1
         if count > _MAX_RANGE:
             raise InputError(f"{option} {label!r}: {count} values, more than {_MAX_RANGE}")
         as_int = all(_is_int_literal(p) for p in parts)
