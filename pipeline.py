@@ -35,6 +35,7 @@ STAGE_MODULES: tuple[str, ...] = (
     "mbs.cli.simulate",
     "mbs.cli.eigen",
     "mbs.cli.sweep",
+    "mbs.cli.labtest",
     "cadfem.cli.run",
 )
 

@@ -1,0 +1,304 @@
+"""Virtual fastening system test (EN 13481-2 categories A-E; study section 7.1, Tables 13-15, 22-24).
+
+A 0.6 m 60E2 rail section (the reduced body of ``mbs/track/recipes/rail_labtest.toml``) on one
+rail seat of the fastening model (:mod:`mbs.track.fastening`) on a rigid sleeper block. The clamps
+are installed first; then the load P at the angle alpha to the vertical is applied, its line of
+action crossing the gauge-face plane (y = gauge face) X below the gauge line (z = 14 mm + X):
+
+    F = P (0, sin alpha, cos alpha)        (outwards, +y, and down, +z)
+
+applied at the rail's load patch (rbe3 over the gauge half of the head, 60 mm long) as the force
+and the moment of that line of action about the patch's reference point. Outputs at the gauge
+point (14 mm below the top, on the gauge face), at the rail seat (the foot underside, its lateral
+displacement and roll) and of every force element.
+
+The rail body is made once by ``pipeline.py reduce rail --recipe ...`` in a separate process into
+the body cache (as the built-in flexible scenarios do); the clamp and guide-plate figures come from
+their analyses through :mod:`mbs.track.params`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cadfem.data.rail_pads import PAD_NAMES, rail_pad
+from cadfem.errors import InputError
+from mbs.scenario.body_files import resolve_body_file
+from mbs.track.assembly import RailLoad, SolvedRail, solve_rail_on_seats
+from mbs.track.data.study_tables import (
+    EN13481_2_LOAD_CASES,
+    K_LFA_COLUMN_BOUNDARY_N_PER_M,
+)
+from mbs.track.fastening import FasteningSetup
+from mbs.track.params import clamp_figures, guide_plate_stiffness
+from mbs.track.recipe import RECIPES_DIR, FasteningRecipe, load_fastening_recipe
+
+CATEGORIES = tuple(EN13481_2_LOAD_CASES)
+LOAD_COLUMNS = ("low", "high", "auto")
+RAIL_RECIPE = RECIPES_DIR / "rail_labtest.toml"
+SEAT_INTERFACE = "seat"
+LOAD_INTERFACE = "load"
+#: reference point of the load patch in the rail frame [m] (rail_labtest.toml, interfaces.points.load)
+LOAD_REFERENCE_M = (0.3, 0.0, 0.0)
+#: accepted ranges of the numeric options (SI)
+PAD_FACTOR_RANGE = (0.05, 20.0)
+
+
+def rail_body_args(recipe: Path = RAIL_RECIPE, extra: tuple[str, ...] = ()) -> list[str]:
+    """pipeline.py arguments that make the lab-test rail body (Guyan reduction to its interfaces)."""
+    return ["reduce", "rail", "--recipe", str(recipe), "--modes", "0", "--no-residual-vectors", "--no-checks", *extra]
+
+
+def lab_rail_body(cache_dir: Path | None = None, recipe: Path = RAIL_RECIPE, extra: tuple[str, ...] = ()) -> Path:
+    """The lab-test rail body file, made once into the body cache (``$MBS_BODY_CACHE``); the
+    cache name hashes the arguments and the recipe's content."""
+    args = rail_body_args(recipe, extra)
+    h = hashlib.sha256(Path(recipe).read_bytes()).hexdigest()[:8]
+    return resolve_body_file(f"rail_labtest_{h}.fbody.h5", args, Path.cwd(), cache_dir, "lab-test rail body")
+
+
+@dataclass(frozen=True)
+class LabTestInput:
+    """One virtual lab test: category A-E, clamp, pad; optional overrides (SI).
+
+    lateral_stiffness_N_per_m : the study's lumped lateral fastening stiffness (None: the guide
+        plates with gaps, the pad shear and the clamps' lateral stiffness)
+    preload_N : rail-seat preload of both clamps together (None: the clamp analysis)
+    pad_factor : factor on the pad's vertical stiffness
+    load_column : which P of Table 13: ``low`` (50 <= k_LFA < 200 MN/m), ``high`` (>= 200), ``auto``
+        (from the pad's secant stiffness)
+    """
+
+    category: str
+    clamp: str
+    pad: str
+    lateral_stiffness_N_per_m: float | None = None
+    preload_N: float | None = None
+    pad_factor: float = 1.0
+    load_column: str = "low"
+
+
+def _pad_name(name: str) -> str:
+    key = name.replace(" ", "").replace("_", "").lower()
+    for p in PAD_NAMES:
+        if p.lower() == key:
+            return p
+    raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(p.lower() for p in PAD_NAMES)}")
+
+
+def make_setup(inp: LabTestInput, recipe: FasteningRecipe | None = None, *, results_dir: Path | None = None,
+               cache_dir: Path | None = None) -> FasteningSetup:
+    """Validate the input and collect the fastening figures (clamp / guide-plate analyses)."""
+    rec = recipe if recipe is not None else load_fastening_recipe()
+    if inp.category not in CATEGORIES:
+        raise InputError(f"unknown category {inp.category!r}; valid categories: {', '.join(CATEGORIES)}")
+    clamp = inp.clamp.lower().replace(" ", "")
+    if clamp not in rec.clamp_names:
+        raise InputError(f"unknown clamp {inp.clamp!r}; valid clamps: {', '.join(rec.clamp_names)}")
+    pad = rail_pad(_pad_name(inp.pad))
+    lo, hi = PAD_FACTOR_RANGE
+    if not (math.isfinite(inp.pad_factor) and lo <= inp.pad_factor <= hi):
+        raise InputError(f"pad-factor = {inp.pad_factor!r} is outside its range {lo:g}..{hi:g}")
+    if inp.load_column not in LOAD_COLUMNS:
+        raise InputError(f"load column {inp.load_column!r}; valid: {', '.join(LOAD_COLUMNS)}")
+    k_lat = inp.lateral_stiffness_N_per_m
+    if k_lat is not None:
+        lo, hi = rec.number("lumped_lateral", "min_N_per_m"), rec.number("lumped_lateral", "max_N_per_m")
+        if not (math.isfinite(k_lat) and lo <= k_lat <= hi):
+            raise InputError(f"lateral-stiffness-kN-mm = {k_lat / 1e6:g} is outside its physical range "
+                             f"{lo / 1e6:g}..{hi / 1e6:g} kN/mm")
+    figs = clamp_figures(rec, clamp, results_dir=results_dir, cache_dir=cache_dir,
+                         need_stiffness=k_lat is None)
+    n_cl = int(rec.number("clamps", "per_rail_seat"))
+    preload = figs.preload_N if inp.preload_N is None else 0.5 * float(inp.preload_N)
+    if inp.preload_N is not None:
+        P = float(inp.preload_N)
+        P_max = 2.0 * figs.max_force_N
+        if not (math.isfinite(P) and 0.0 < P <= P_max):
+            raise InputError(f"preload-kN = {P / 1e3:g} is outside what two {clamp} clamps can give: 0..{P_max / 1e3:.1f} kN "
+                             f"(each clamp's force curve up to its middle bend touching the rail foot, "
+                             f"{figs.max_deflection_m * 1e3:.1f} mm)")
+    if n_cl == 0:
+        preload = 0.0
+    k_gp = guide_plate_stiffness(rec, results_dir=results_dir, cache_dir=cache_dir)[0] if k_lat is None else 0.0
+    return FasteningSetup(pad, float(inp.pad_factor), figs, preload, k_lat, k_gp, rec)
+
+
+def load_case(category: str, column: str, setup: FasteningSetup) -> tuple[float, float, float]:
+    """(P [N], alpha [rad], X [m]) of Table 13 for the category and P column."""
+    case = EN13481_2_LOAD_CASES[category]
+    if column == "auto":
+        column = "high" if setup.pad_secant_N_per_m() >= K_LFA_COLUMN_BOUNDARY_N_PER_M else "low"
+    P = case["P_kN"][0 if column == "low" else 1] * 1e3
+    return P, math.radians(case["alpha_deg"]), case["X_mm"] * 1e-3
+
+
+def load_resultant(P: float, alpha: float, X: float, recipe: FasteningRecipe,
+                   reference: tuple[float, float, float] = LOAD_REFERENCE_M) -> RailLoad:
+    """The load's force and its moment about the load patch reference (global axes)."""
+    F = np.array([0.0, P * math.sin(alpha), P * math.cos(alpha)])
+    A = np.array([reference[0], recipe.number("rail", "gauge_y_m"), recipe.number("rail", "gauge_z_m") + X])
+    T = np.cross(A - np.asarray(reference), F)
+    return RailLoad(LOAD_INTERFACE, tuple(F), tuple(T))
+
+
+def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE, load_marker: str = LOAD_INTERFACE,
+              load_ref: tuple[float, float, float] = LOAD_REFERENCE_M, seat_index: int = 0) -> dict[str, Any]:
+    """Outputs of a solved rail seat: displacements at the gauge point and the foot, forces."""
+    rec = setup.recipe
+    gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m") - load_ref[2])
+    d_head = sol.point_displacement(f"rail.{load_marker}", gauge)
+    d_head_pre = sol.point_displacement(f"rail.{load_marker}", gauge, q=sol.q_pre)
+    d_foot = sol.point_displacement(f"rail.{seat}", (0.0, 0.0, 0.0))
+    roll = sol.roll(f"rail.{seat}")
+    roll_head = sol.roll(f"rail.{load_marker}")
+    f, m = sol.element_outputs()
+    names = sol.seats.names
+    parts = sol.parts[seat_index]
+    forces: dict[str, Any] = {}
+    pad = parts["pad"]
+    off = sol.seats.offset[pad]
+    forces["pad_resultant_N"] = float(f[pad].sum())
+    forces["pad_moment_about_x_Nm"] = float(-(f[pad] * off[:, 1]).sum())
+    forces["pad_points_lifted"] = int(np.count_nonzero(f[pad] <= 0.0))
+    forces["pad_min_deflection_mm"] = float((m[pad] + sol.seats.d0[pad]).min() * 1e3)
+    forces["pad_max_deflection_mm"] = float((m[pad] + sol.seats.d0[pad]).max() * 1e3)
+    sh = parts["pad_shear"]
+    forces["pad_shear_N"] = {ax: float(f[sh][np.array([".pad_shear_" + ax in names[i] for i in range(sh.start, sh.stop)])].sum())
+                             for ax in ("x", "y") if any(".pad_shear_" + ax in names[i] for i in range(sh.start, sh.stop))}
+    forces["pad_shear_sliding"] = bool(np.any(np.abs(f[sh]) >= sol.seats.mu[sh] * sol.seats.w[sh]
+                                              * max(forces["pad_resultant_N"], 0.0) * (1 - 1e-9))) if sh.stop > sh.start else False
+    toes = parts["clamp_toes"]
+    forces["clamp_toes_N"] = {names[i].split(".", 1)[1]: float(f[i]) for i in range(toes.start, toes.stop)}
+    tg = parts["clamp_tangential"]
+    forces["clamp_tangential_N"] = {names[i].split(".", 1)[1]: float(f[i]) for i in range(tg.start, tg.stop)}
+    contact: dict[str, Any] = {}
+    if "guide_plates" in parts:
+        gp = parts["guide_plates"]
+        forces["guide_plates_N"] = {names[i].split(".", 1)[1]: float(f[i]) for i in range(gp.start, gp.stop)}
+        for i in range(gp.start, gp.stop):
+            contact[names[i].split(".", 1)[1]] = {"closed": bool(m[i] > sol.seats.g0[i]),
+                                                 "gap_mm": float(max(sol.seats.g0[i] - m[i], 0.0) * 1e3)}
+    if "lateral_lumped" in parts:
+        forces["lateral_lumped_N"] = float(f[parts["lateral_lumped"]].sum())
+    return {
+        "rail_head_lateral_mm": float(d_head[1] * 1e3),
+        "rail_head_vertical_mm": float(d_head[2] * 1e3),
+        "rail_head_lateral_after_preload_mm": float(d_head_pre[1] * 1e3),
+        "rail_foot_lateral_mm": float(d_foot[1] * 1e3),
+        "rail_foot_vertical_mm": float(d_foot[2] * 1e3),
+        "rail_rotation_deg": float(math.degrees(roll)),
+        "rail_head_rotation_deg": float(math.degrees(roll_head)),
+        "element_forces": forces,
+        "guide_plate_contact": contact,
+    }
+
+
+def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, results_dir: Path | None = None,
+                cache_dir: Path | None = None, body_cache: Path | None = None, body_file: Path | None = None
+                ) -> dict[str, Any]:
+    """Solve one virtual lab test; returns the JSON-ready summary (SI inside, mm / kN / deg keys)."""
+    setup = make_setup(inp, recipe, results_dir=results_dir, cache_dir=cache_dir)
+    P, alpha, X = load_case(inp.category, inp.load_column, setup)
+    body = body_file if body_file is not None else lab_rail_body(body_cache)
+    sol = solve_rail_on_seats(body, [SEAT_INTERFACE], setup, [load_resultant(P, alpha, X, setup.recipe)])
+    out = summarize(sol, setup)
+    c = setup.clamp
+    out.update({
+        "category": inp.category, "clamp": c.name, "pad": setup.pad.name,
+        "load": {"P_kN": P / 1e3, "alpha_deg": math.degrees(alpha), "X_mm": X * 1e3, "column": inp.load_column,
+                 "lateral_kN": P * math.sin(alpha) / 1e3, "vertical_kN": P * math.cos(alpha) / 1e3},
+        "fastening": {
+            "lateral_model": "lumped" if setup.lateral_lumped_N_per_m is not None else "guide plates + pad shear + clamps",
+            "lateral_stiffness_kN_mm": None if setup.lateral_lumped_N_per_m is None else setup.lateral_lumped_N_per_m / 1e6,
+            "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3,
+            "clamp_vertical_rate_kN_mm": c.vertical_N_per_m / 1e6,
+            "guide_plate_kN_mm": setup.guide_plate_N_per_m / 1e6 if setup.lateral_lumped_N_per_m is None else None,
+            "pad_secant_kN_mm": setup.pad_secant_N_per_m() / 1e6, "pad_factor": setup.pad_factor,
+            "sources": dict(c.sources),
+        },
+        "body_file": str(body),
+        "newton_iterations": sol.iterations,
+    })
+    return out
+
+
+# ---------------------------------------------------------------------- sweep contract
+#: option names of `pipeline.py labtest` accepted by :func:`sweep_case` (without dashes)
+SWEEP_KEYS = ("category", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "load-column")
+#: the flat scalar outputs of :func:`sweep_case`
+SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_rotation_deg", "rail_head_rotation_deg",
+                 "rail_head_vertical_mm", "pad_resultant_kN", "clamp_toe_min_kN", "lateral_support_kN")
+
+
+def _float(params: Mapping[str, str], key: str, lo: float, hi: float) -> float | None:
+    if key not in params or params[key] in ("", None):
+        return None
+    try:
+        v = float(params[key])
+    except (TypeError, ValueError):
+        raise InputError(f"{key} = {params[key]!r} is not a number (allowed: {lo:g}..{hi:g})") from None
+    if not (math.isfinite(v) and lo <= v <= hi):
+        raise InputError(f"{key} = {params[key]!r} is outside its range {lo:g}..{hi:g}")
+    return v
+
+
+def input_from_options(params: Mapping[str, str]) -> LabTestInput:
+    """A :class:`LabTestInput` from the CLI option values (strings, keys without dashes)."""
+    unknown = sorted(set(params) - set(SWEEP_KEYS))
+    if unknown:
+        raise InputError(f"labtest: unknown parameter(s) {', '.join(unknown)}; valid: {', '.join(SWEEP_KEYS)}")
+    for key in ("category", "clamp", "pad"):
+        if key not in params:
+            raise InputError(f"labtest: {key} is required (valid categories: {', '.join(CATEGORIES)}; clamps: "
+                             f"skl14, skl21, skl28; pads: {', '.join(p.lower() for p in PAD_NAMES)})")
+    k = _float(params, "lateral-stiffness-kN-mm", 1.0, 1000.0)
+    pre = _float(params, "preload-kN", 1e-3, 1e3)
+    fac = _float(params, "pad-factor", PAD_FACTOR_RANGE[0], PAD_FACTOR_RANGE[1])
+    col = params.get("load-column", "low")
+    if col not in LOAD_COLUMNS:
+        raise InputError(f"load-column = {col!r}; valid: {', '.join(LOAD_COLUMNS)}")
+    cat = str(params["category"]).upper()
+    if cat not in CATEGORIES:
+        raise InputError(f"category = {params['category']!r}; valid categories: {', '.join(CATEGORIES)}")
+    return LabTestInput(cat, str(params["clamp"]), str(params["pad"]),
+                        None if k is None else k * 1e6, None if pre is None else pre * 1e3,
+                        1.0 if fac is None else fac, col)
+
+
+def flat_outputs(summary: Mapping[str, Any]) -> dict[str, float]:
+    """The flat scalar outputs (SWEEP_OUTPUTS) of a lab-test summary."""
+    ef = summary["element_forces"]
+    lat = ef.get("lateral_lumped_N")
+    if lat is None:
+        lat = sum(ef.get("guide_plates_N", {}).values()) + sum(ef.get("pad_shear_N", {}).get("y", 0.0) for _ in [0])
+    toes = list(ef["clamp_toes_N"].values())
+    return {
+        "rail_head_lateral_mm": summary["rail_head_lateral_mm"],
+        "rail_foot_lateral_mm": summary["rail_foot_lateral_mm"],
+        "rail_rotation_deg": summary["rail_rotation_deg"],
+        "rail_head_rotation_deg": summary["rail_head_rotation_deg"],
+        "rail_head_vertical_mm": summary["rail_head_vertical_mm"],
+        "pad_resultant_kN": ef["pad_resultant_N"] / 1e3,
+        "clamp_toe_min_kN": (min(toes) / 1e3) if toes else 0.0,
+        "lateral_support_kN": float(lat) / 1e3,
+    }
+
+
+def sweep_case(params: dict[str, str]) -> dict[str, float]:
+    """One lab-test case for the parameter sweeps (picklable, top level).
+
+    params : the `pipeline.py labtest` option names without dashes -> their values as typed
+        (e.g. ``{"category": "C", "clamp": "skl21", "pad": "zw1000", "lateral-stiffness-kN-mm": "70",
+        "preload-kN": "14", "pad-factor": "1.0"}``); bad values raise InputError naming the key and
+        the allowed values or range.
+    Returns the flat scalar outputs SWEEP_OUTPUTS (mm, deg, kN).
+    """
+    return flat_outputs(run_labtest(input_from_options(params)))

@@ -1,0 +1,91 @@
+"""``pipeline.py labtest``: the virtual fastening system test (EN 13481-2, study 7.1).
+
+    python pipeline.py labtest --category C --clamp skl14 --pad zw700 --out DIR
+    python pipeline.py labtest --category C --clamp skl21 --pad zw1000 --lateral-stiffness-kN-mm 70 \\
+        --preload-kN 18 --pad-factor 0.5 --out DIR
+
+Writes ``DIR/labtest-<category>-<clamp>-<pad>.json`` (rail_head_lateral_mm, rail_foot_lateral_mm,
+rail_rotation_deg, load {P_kN, alpha_deg, X_mm}, element_forces, guide_plate_contact, fastening).
+Clamp figures come from the clamp analyses (run once into the component cache, or read from
+``$MBS_COMPONENT_RESULTS``); the rail body is made once into the body cache.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from cadfem.cli.common import StageReport, add_out_arg, print_table
+
+NAME = "labtest"
+HELP = "virtual fastening system test (EN 13481-2 categories A-E): writes labtest-CAT-CLAMP-PAD.json"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--category", required=True, metavar="CAT", help="EN 13481-2 category: A, B, C, D, E")
+    parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
+    parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000")
+    parser.add_argument("--lateral-stiffness-kN-mm", dest="lateral", default=None, metavar="K",
+                        help="lumped lateral fastening stiffness [kN/mm] (the study's simplified model, "
+                             "20-80 kN/mm) instead of guide plates + pad shear + clamps")
+    parser.add_argument("--preload-kN", dest="preload", default=None, metavar="P",
+                        help="rail-seat preload of both clamps [kN] (default: the clamp analysis)")
+    parser.add_argument("--pad-factor", dest="pad_factor", default=None, metavar="F",
+                        help="factor on the pad's vertical stiffness (default 1)")
+    parser.add_argument("--load-column", dest="load_column", default="low", choices=("low", "high", "auto"),
+                        help="P of Table 13: low = 50 <= k_LFA < 200 MN/m (default, as the study's Tables 14-15), "
+                             "high = k_LFA >= 200 MN/m, auto = from the pad's secant stiffness")
+    add_out_arg(parser)
+
+
+def options(args: argparse.Namespace) -> dict[str, str]:
+    """The CLI options as the sweep_case parameter dictionary (strings, keys without dashes)."""
+    p = {"category": args.category, "clamp": args.clamp, "pad": args.pad, "load-column": args.load_column}
+    for key, val in (("lateral-stiffness-kN-mm", args.lateral), ("preload-kN", args.preload),
+                     ("pad-factor", args.pad_factor)):
+        if val is not None:
+            p[key] = str(val)
+    return p
+
+
+def write_result(summary: dict, out: Path) -> Path:
+    from cadfem.atomic import write_json
+
+    out.mkdir(parents=True, exist_ok=True)
+    name = f"labtest-{summary['category']}-{summary['clamp']}-{summary['pad'].lower()}.json"
+    return write_json(out / name, summary)
+
+
+def handler(args: argparse.Namespace) -> int:
+    from mbs.analyses.labtest import input_from_options, run_labtest
+
+    summary = run_labtest(input_from_options(options(args)))
+    path = write_result(summary, args.out)
+    ld = summary["load"]
+    ef = summary["element_forces"]
+    rows = [("load P [kN] / alpha [deg] / X [mm]", f"{ld['P_kN']:g} / {ld['alpha_deg']:g} / {ld['X_mm']:g}"),
+            ("rail head lateral (gauge point) [mm]", f"{summary['rail_head_lateral_mm']:.3f}"),
+            ("rail foot lateral [mm]", f"{summary['rail_foot_lateral_mm']:.3f}"),
+            ("rail rotation [deg]", f"{summary['rail_rotation_deg']:.3f}"),
+            ("pad resultant [kN]", f"{ef['pad_resultant_N'] / 1e3:.2f}"),
+            ("pad points lifted", str(ef["pad_points_lifted"]))]
+    rows += [(f"clamp {k} [kN]", f"{v / 1e3:.3f}") for k, v in ef["clamp_toes_N"].items()]
+    rows += [(f"guide plate {k} [kN]", f"{v / 1e3:.3f}") for k, v in ef.get("guide_plates_N", {}).items()]
+    if "lateral_lumped_N" in ef:
+        rows.append(("lumped lateral spring [kN]", f"{ef['lateral_lumped_N'] / 1e3:.3f}"))
+    print_table(("quantity", "value"), rows,
+                title=f"labtest {summary['category']} {summary['clamp']} {summary['pad']} ({summary['fastening']['lateral_model']})")
+    print(f"wrote {path}")
+    return 0
+
+
+def example_case(out: Path) -> StageReport:
+    """One lab-test case (C, Skl 14, Zw 687, 70 kN/mm); not in `run` (the clamp analysis it needs takes minutes cold)."""
+    from mbs.analyses.labtest import input_from_options, run_labtest
+
+    s = run_labtest(input_from_options({"category": "C", "clamp": "skl14", "pad": "zw687",
+                                        "lateral-stiffness-kN-mm": "70"}))
+    path = write_result(s, out)
+    rows = [("rail head lateral [mm]", f"{s['rail_head_lateral_mm']:.3f}"),
+            ("rail foot lateral [mm]", f"{s['rail_foot_lateral_mm']:.3f}")]
+    return StageReport("labtest C skl14 zw687", [path], rows, ok=s["rail_head_lateral_mm"] > 0.0)

@@ -1,0 +1,1 @@
+"""Track models: the fastening (rail seat) force elements, their recipe and component figures."""

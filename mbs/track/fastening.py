@@ -1,0 +1,149 @@
+"""One rail seat of a W 14 / W 21 fastening as force elements between a rail-seat interface and
+the sleeper (docs/fastening.md).
+
+The rail seat reference point is the rbe3 interface of the rail foot's underside over the pad
+(x along the rail, y lateral (+ = field side), z down; origin on the foot underside at the middle
+of the pad). Every element is a row of one :class:`mbs.track.seat_forces.SeatForces` batch:
+
+- the **rail pad**: ``points_across x points_along`` Gauss points of the footprint, each carrying
+  its share of the pad's non-linear force-deflection table (a distributed Winkler support, so the
+  rail rolls against the pad's rotational stiffness and an edge lifts off when the moment exceeds
+  what the pad force can give); the pad's **shear** stiffness in x and y at the same points,
+  limited by **Coulomb friction** on the current pad force of the seat;
+- two **tension clamps**, each two toes at ``(+-toe_half_spacing, +-(b/2 - toe_inset), -toe_height)``
+  as preloaded vertical springs (force ``F0 + k m``: the clamp's preload and its load-deflection rate
+  at the nominal deflection, from the clamp analysis) and, toes stuck to the foot, as lateral and
+  longitudinal springs (the clamp-stiffness analysis);
+- the two **angle guide plates** as unilateral lateral springs after the initial gap (about 0.5 mm
+  each side) at two points along the rail each;
+- or, instead of guide plates, pad shear and clamp lateral springs, the study's **lumped lateral
+  fastening stiffness** (one linear spring, 20-80 kN/mm in its studies).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cadfem.data.rail_pads import RailPad
+from cadfem.errors import InputError
+from mbs.forces.table import Table1D
+from mbs.track.params import ClampFigures
+from mbs.track.recipe import FasteningRecipe
+from mbs.track.seat_forces import SeatElementSpec
+
+
+@dataclass(frozen=True)
+class FasteningSetup:
+    """The figures of one fastening configuration (SI).
+
+    pad : the rail pad (table of force [N] vs deflection [m] over its whole footprint)
+    pad_factor : factor on the pad's vertical stiffness (the force table is scaled)
+    clamp : the clamp figures (preload per clamp, rates) from its analyses
+    preload_per_clamp_N : the preload used (the analysis' value or an override)
+    lateral_lumped_N_per_m : the lumped lateral stiffness, or None for the component model
+    guide_plate_N_per_m : lateral stiffness of one angle guide plate
+    recipe : the fastening recipe (geometry, friction, gaps)
+    """
+
+    pad: RailPad
+    pad_factor: float
+    clamp: ClampFigures
+    preload_per_clamp_N: float
+    lateral_lumped_N_per_m: float | None
+    guide_plate_N_per_m: float
+    recipe: FasteningRecipe
+
+    def pad_table(self) -> Table1D:
+        """The pad's force [N] vs deflection [m] over the whole footprint (times the pad factor)."""
+        return Table1D.make(self.pad.deflection_m, self.pad_factor * self.pad.force_N, f"rail pad {self.pad.name}")
+
+    def pad_secant_N_per_m(self) -> float:
+        return self.pad_factor * self.pad.secant_stiffness()
+
+
+def _gauss(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre points on [-1/2, 1/2] and weights summing to 1."""
+    x, w = np.polynomial.legendre.leggauss(int(n))
+    return 0.5 * x, 0.5 * w
+
+
+def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int, group: int,
+                  label: str = "seat") -> dict[str, slice]:
+    """Append the elements of one rail seat (marker ia: sleeper, ib: rail-seat interface).
+
+    Returns the element ranges of each part: ``pad``, ``pad_shear``, ``clamp_toes``,
+    ``clamp_lateral``, ``guide_plates`` or ``lateral_lumped``.
+    """
+    r = setup.recipe
+    b = r.number("rail_foot", "width_m")
+    l_pad = setup.pad.length_m
+    parts: dict[str, slice] = {}
+
+    # rail pad: distributed vertical support and shear / friction at the same Gauss points
+    ya, wa = _gauss(int(r.number("pad", "points_across")))
+    xa, wl = _gauss(int(r.number("pad", "points_along")))
+    Y, X = np.meshgrid(ya * b, xa * l_pad)
+    W = np.outer(wl, wa)
+    pts = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
+    w = W.ravel()
+    n0 = len(spec)
+    for i, (p, wi) in enumerate(zip(pts, w)):
+        spec.add(f"{label}.pad[{i}]", ia, ib, "z", +1.0, p, "pad", w=float(wi), group=group)
+    parts["pad"] = slice(n0, len(spec))
+    k_shear = r.number("pad", "shear_ratio") * setup.pad_secant_N_per_m()
+    mu = r.number("pad", "friction")
+    lumped = setup.lateral_lumped_N_per_m
+    n0 = len(spec)
+    for axis in ("x", "y") if lumped is None else ("x",):
+        for i, (p, wi) in enumerate(zip(pts, w)):
+            spec.add(f"{label}.pad_shear_{axis}[{i}]", ia, ib, axis, +1.0, p, "friction", k=k_shear * float(wi),
+                     w=float(wi), mu=mu, group=group)
+    parts["pad_shear"] = slice(n0, len(spec))
+
+    # tension clamps: two toes each, one clamp on each side of the rail
+    c = setup.clamp
+    n_clamps = int(r.number("clamps", "per_rail_seat"))
+    y_toe = 0.5 * b - r.number("clamps", "toe_inset_m")
+    z_toe = -r.number("clamps", "toe_height_m")
+    if n_clamps not in (0, 2):
+        raise InputError(f"{r.path}: [clamps] per_rail_seat = {n_clamps}; valid: 0 (no clamps) or 2 (one each side)")
+    sides = (-1.0, 1.0) if n_clamps == 2 else ()
+    n0 = len(spec)
+    toes = [(side, sx) for side in sides for sx in (-1.0, 1.0)]
+    for side, sx in toes:
+        p = (sx * c.toe_half_spacing_m, side * y_toe, z_toe)
+        tag = "gauge" if side < 0 else "field"
+        # sign -1: the measure is the foot's upward motion, so f = F0 + k m pushes the foot down
+        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}", ia, ib, "z", -1.0, p, "linear",
+                 k=0.5 * c.vertical_N_per_m, F0=0.5 * setup.preload_per_clamp_N, group=group)
+    parts["clamp_toes"] = slice(n0, len(spec))
+    n0 = len(spec)
+    for side, sx in toes if lumped is None else ():  # the lumped stiffness includes the clamps' share
+        p = (sx * c.toe_half_spacing_m, side * y_toe, z_toe)
+        tag = "gauge" if side < 0 else "field"
+        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}.x", ia, ib, "x", +1.0, p, "linear",
+                 k=0.5 * c.longitudinal_N_per_m, group=group)
+        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}.y", ia, ib, "y", +1.0, p, "linear",
+                 k=0.5 * c.lateral_N_per_m, group=group)
+    parts["clamp_tangential"] = slice(n0, len(spec))
+
+    # lateral support: angle guide plates with gaps, or the lumped lateral stiffness
+    h = -r.number("guide_plate", "contact_height_m")
+    n0 = len(spec)
+    if lumped is None:
+        gap = r.number("guide_plate", "gap_m")
+        sx = r.number("guide_plate", "half_spacing_m")
+        for side in (-1.0, 1.0):
+            tag = "gauge" if side < 0 else "field"
+            for s in (-1.0, 1.0):
+                spec.add(f"{label}.guide_plate_{tag}{'+' if s > 0 else '-'}", ia, ib, "y", side,
+                         (s * sx, side * 0.5 * b, h), "gap", k=0.5 * setup.guide_plate_N_per_m, g0=gap, group=group)
+        parts["guide_plates"] = slice(n0, len(spec))
+    else:
+        if not lumped > 0.0:
+            raise InputError(f"lateral fastening stiffness must be positive, got {lumped:g} N/m")
+        spec.add(f"{label}.lateral_lumped", ia, ib, "y", +1.0, (0.0, 0.0, h), "linear", k=lumped, group=group)
+        parts["lateral_lumped"] = slice(n0, len(spec))
+    return parts

@@ -1,0 +1,157 @@
+"""The fastening recipe (``mbs/track/recipes/fastening.toml``): read, validate, override.
+
+The recipe holds the geometry of a rail seat and the parameters no component analysis gives
+(friction, gaps, pad shear ratio), each with its source in a comment; the clamp and guide-plate
+figures come from their analyses (mbs/track/params.py). ``overrides`` set any recipe value by its
+dotted key (``guide_plate.gap_m = 0.0003``), the way ``--set KEY=VALUE`` and the parameter sweeps
+vary a recipe parameter.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from cadfem.errors import InputError
+
+RECIPES_DIR = Path(__file__).resolve().parent / "recipes"
+DEFAULT_RECIPE = RECIPES_DIR / "fastening.toml"
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+#: (section, key) -> (lower, upper) bounds of the numeric recipe values (SI), inclusive
+BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
+    ("rail_foot", "width_m"): (0.05, 0.30),
+    ("rail_foot", "edge_thickness_m"): (0.003, 0.05),
+    ("pad", "points_across"): (2, 64),
+    ("pad", "points_along"): (1, 16),
+    ("pad", "shear_ratio"): (0.0, 10.0),
+    ("pad", "friction"): (0.0, 2.0),
+    ("guide_plate", "gap_m"): (0.0, 0.01),
+    ("guide_plate", "contact_height_m"): (0.0, 0.05),
+    ("guide_plate", "half_spacing_m"): (0.0, 0.3),
+    ("lumped_lateral", "min_N_per_m"): (0.0, 1e12),
+    ("lumped_lateral", "max_N_per_m"): (0.0, 1e12),
+    ("clamps", "toe_inset_m"): (0.0, 0.1),
+    ("clamps", "toe_height_m"): (0.0, 0.05),
+    ("clamps", "toe_friction"): (0.0, 2.0),
+    ("clamps", "per_rail_seat"): (0, 4),
+    ("sleeper", "elastic_vertical_N_per_m"): (1e3, 1e12),
+    ("sleeper", "elastic_lateral_N_per_m"): (1e3, 1e12),
+}
+INTEGER_KEYS = {("pad", "points_across"), ("pad", "points_along"), ("clamps", "per_rail_seat")}
+SLEEPERS = ("rigid", "elastic")
+
+
+@dataclass(frozen=True)
+class FasteningRecipe:
+    """A validated fastening recipe: ``data`` the TOML tables, ``path`` the file it came from."""
+
+    path: Path
+    data: Mapping[str, Any]
+
+    def get(self, section: str, key: str) -> Any:
+        try:
+            return self.data[section][key]
+        except KeyError:
+            raise InputError(f"{self.path}: [{section}] {key} is missing") from None
+
+    def number(self, section: str, key: str) -> float:
+        return float(self.get(section, key))
+
+    @property
+    def name(self) -> str:
+        return str(self.data["fastening"]["name"])
+
+    @property
+    def clamp_names(self) -> tuple[str, ...]:
+        return tuple(k for k, v in self.data["clamps"].items() if isinstance(v, Mapping))
+
+    def clamp_recipe_path(self, clamp: str) -> Path:
+        """The clamp's component recipe (read for its toe spacing and middle-bend clearance)."""
+        entry = self.data["clamps"].get(clamp)
+        if not isinstance(entry, Mapping) or "recipe" not in entry:
+            raise InputError(f"unknown clamp {clamp!r}; valid clamps: {', '.join(self.clamp_names)}")
+        p = Path(str(entry["recipe"]))
+        return p if p.is_absolute() else REPO_ROOT / p
+
+
+def _parse_value(text: str) -> Any:
+    s = text.strip()
+    low = s.lower()
+    if low in ("true", "yes"):
+        return True
+    if low in ("false", "no"):
+        return False
+    try:
+        v = float(s)
+    except ValueError:
+        return s
+    return int(v) if v.is_integer() and "." not in s and "e" not in low else v
+
+
+def _validate(data: Mapping[str, Any], where: str) -> None:
+    for section in ("fastening", "rail_foot", "pad", "guide_plate", "lumped_lateral", "clamps", "sleeper"):
+        if not isinstance(data.get(section), Mapping):
+            raise InputError(f"{where}: missing table [{section}]")
+    for (section, key), (lo, hi) in BOUNDS.items():
+        if key not in data[section]:
+            raise InputError(f"{where}: [{section}] {key} is missing")
+        v = data[section][key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise InputError(f"{where}: [{section}] {key} must be a number, got {v!r}")
+        if not lo <= v <= hi:
+            raise InputError(f"{where}: [{section}] {key} = {v!r} is outside its physical range {lo:g}..{hi:g}")
+        if (section, key) in INTEGER_KEYS and float(v) != int(v):
+            raise InputError(f"{where}: [{section}] {key} must be a whole number, got {v!r}")
+    if data["sleeper"].get("default") not in SLEEPERS:
+        raise InputError(f"{where}: [sleeper] default = {data['sleeper'].get('default')!r}; valid: {', '.join(SLEEPERS)}")
+    if not isinstance(data["guide_plate"].get("reinforced"), bool):
+        raise InputError(f"{where}: [guide_plate] reinforced must be true or false")
+    lo, hi = data["lumped_lateral"]["min_N_per_m"], data["lumped_lateral"]["max_N_per_m"]
+    if not lo < hi:
+        raise InputError(f"{where}: [lumped_lateral] min_N_per_m must be below max_N_per_m")
+
+
+def load_fastening_recipe(path: Path | str | None = None, overrides: Mapping[str, Any] | None = None
+                          ) -> FasteningRecipe:
+    """Read and validate a fastening recipe; ``overrides`` map dotted keys to values (or strings)."""
+    p = Path(path) if path is not None else DEFAULT_RECIPE
+    try:
+        data = tomllib.loads(p.read_text())
+    except FileNotFoundError:
+        raise InputError(f"fastening recipe {p} does not exist") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{p}: not valid TOML: {exc}") from None
+    data = copy.deepcopy(data)
+    for key, value in (overrides or {}).items():
+        parts = str(key).split(".")
+        if len(parts) < 2:
+            raise InputError(f"recipe override {key!r}: give SECTION.KEY (e.g. guide_plate.gap_m)")
+        node: Any = data
+        for part in parts[:-1]:
+            if not isinstance(node, Mapping) or part not in node:
+                raise InputError(f"recipe override {key!r}: [{'.'.join(parts[:-1])}] is not a table of {p}; "
+                                 f"tables: {', '.join(k for k, v in data.items() if isinstance(v, Mapping))}")
+            node = node[part]
+        if not isinstance(node, dict) or parts[-1] not in node:
+            valid = ", ".join(k for k in node) if isinstance(node, Mapping) else ""
+            raise InputError(f"recipe override {key!r}: no such key; keys of [{'.'.join(parts[:-1])}]: {valid}")
+        node[parts[-1]] = _parse_value(value) if isinstance(value, str) else value
+    _validate(data, str(p))
+    return FasteningRecipe(p, data)
+
+
+def parse_overrides(items: list[str] | None) -> dict[str, Any]:
+    """``["guide_plate.gap_m=0.0003", ...]`` (the ``--set`` option) -> {key: value}."""
+    out: dict[str, Any] = {}
+    for item in items or []:
+        if "=" not in item:
+            raise InputError(f"--set {item!r}: give KEY=VALUE (e.g. guide_plate.gap_m=0.0003)")
+        k, v = item.split("=", 1)
+        out[k.strip()] = _parse_value(v)
+    return out

@@ -1,0 +1,76 @@
+"""Virtual lab test: CLI contract, sweep_case contract, bad input (frozen component results,
+coarse rail body)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from test_labtest_common import coarse_lab_body, frozen_components  # noqa: F401  (fixtures)
+
+from cadfem.errors import InputError
+
+
+def test_sweep_case_flat_outputs(coarse_lab_body, monkeypatch):  # noqa: F811
+    from mbs.analyses import labtest
+
+    monkeypatch.setattr(labtest, "lab_rail_body", lambda cache=None, **kw: coarse_lab_body)
+    params = {"category": "C", "clamp": "skl21", "pad": "zw1000", "lateral-stiffness-kN-mm": "70",
+              "preload-kN": "14", "pad-factor": "1.0"}
+    summary = labtest.run_labtest(labtest.input_from_options(params))
+    out = labtest.sweep_case(params)
+    assert out == labtest.flat_outputs(summary)
+    assert summary["fastening"]["rail_seat_preload_kN"] == pytest.approx(14.0)
+    assert set(out) == set(labtest.SWEEP_OUTPUTS)
+    assert all(isinstance(v, float) and math.isfinite(v) for v in out.values())
+    # the lumped spring carries the whole lateral load component P sin(alpha) (static equilibrium)
+    assert out["lateral_support_kN"] == pytest.approx(75.0 * math.sin(math.radians(33.0)), rel=1e-6)
+    # vertical equilibrium: the pad carries the load's vertical component and the clamp toe forces
+    toes = sum(summary["element_forces"]["clamp_toes_N"].values())
+    assert out["pad_resultant_kN"] * 1e3 == pytest.approx(75e3 * math.cos(math.radians(33.0)) + toes, rel=1e-6)
+    assert out["rail_head_lateral_mm"] > out["rail_foot_lateral_mm"] > 0.0
+
+
+def test_cli_writes_contract_json(coarse_lab_body, monkeypatch, tmp_path):  # noqa: F811
+    import pipeline
+    from mbs.analyses import labtest
+
+    monkeypatch.setattr(labtest, "lab_rail_body", lambda cache=None, **kw: coarse_lab_body)
+    rc = pipeline.main(["labtest", "--category", "D", "--clamp", "skl14", "--pad", "zw700", "--out", str(tmp_path)])
+    assert rc == 0
+    data = json.loads((tmp_path / "labtest-D-skl14-zw700.json").read_text())
+    for key in ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_rotation_deg", "element_forces",
+                "guide_plate_contact"):
+        assert key in data
+    assert data["load"] == pytest.approx({"P_kN": 70.0, "alpha_deg": 26.0, "X_mm": 15.0, "column": "low",
+                                          "lateral_kN": 70 * math.sin(math.radians(26)),
+                                          "vertical_kN": 70 * math.cos(math.radians(26))})
+    ef = data["element_forces"]
+    # component model: lateral equilibrium of guide plates, pad shear and clamp toes
+    lateral = (sum(ef["guide_plates_N"].values()) + ef["pad_shear_N"]["y"]
+               + sum(v for k, v in ef["clamp_tangential_N"].items() if k.endswith(".y")))
+    assert lateral == pytest.approx(70e3 * math.sin(math.radians(26)), rel=1e-6)
+    # the field-side guide plate closes its 0.5 mm gap, the gauge side stays open
+    assert data["guide_plate_contact"]["guide_plate_gauge+"]["closed"] is False
+
+
+@pytest.mark.parametrize("params, words", [
+    ({"category": "F", "clamp": "skl14", "pad": "zw700"}, ["category", "A, B, C, D, E"]),
+    ({"category": "C", "clamp": "skl15", "pad": "zw700"}, ["skl15", "skl14, skl21, skl28"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw7"}, ["zw7", "zw687, zw700, zw1000"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw700", "lateral-stiffness-kN-mm": "-20"},
+     ["lateral-stiffness-kN-mm", "1..1000"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw700", "preload-kN": "40"}, ["preload-kN", "skl14"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw700", "preload-kN": "-1"}, ["preload-kN"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw700", "pad-factor": "x"}, ["pad-factor", "not a number"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw700", "speed": "3"}, ["speed", "valid"]),
+])
+def test_bad_input_names_the_culprit(params, words):
+    from mbs.analyses.labtest import sweep_case
+
+    with pytest.raises(InputError) as exc:
+        sweep_case(params)
+    msg = str(exc.value)
+    for w in words:
+        assert w in msg
