@@ -45,7 +45,12 @@ def test_preload_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     assert len(s["toe_forces_N"]) == 2
     assert s["clamp_force_N"] == pytest.approx(sum(s["toe_forces_N"]), rel=1e-12)
     assert s["rail_seat_force_N"] == pytest.approx(2 * s["clamp_force_N"], rel=1e-12)
+    # middle_bend_mm is the installation deflection (the washer's travel); the apex node itself
+    # lags behind by the washer contact's penetration, bounded by the augmented-Lagrange
+    # tolerance of the recipe (1e-6 m = 1e-3 mm)
     assert s["middle_bend_mm"] == pytest.approx(12.0, rel=1e-9)
+    assert 0.0 <= s["washer_penetration_mm"] <= 1e-3
+    assert s["middle_bend_node_mm"] <= 12.0 and s["middle_bend_node_mm"] == pytest.approx(12.0, abs=1e-3)
     assert [p["deflection_mm"] for p in s["curve"]] == pytest.approx([0.0, 5.0, 10.0, 12.0, 15.0])
     forces = [p["clamp_force_N"] for p in s["curve"]]
     assert forces[0] == 0.0 and forces == sorted(forces) and forces[1] > 0

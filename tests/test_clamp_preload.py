@@ -33,16 +33,34 @@ def test_preload_is_in_equilibrium_and_symmetric(clamp, linear12) -> None:
     assert p.toe_forces[0] == pytest.approx(p.toe_forces[1], rel=1e-8)
     assert p.seat_forces[0] == pytest.approx(p.seat_forces[1], rel=1e-8)
     assert p.clamp_force > 0 and p.seat_forces.min() >= 0
-    # vertical equilibrium: the force holding the apex down = the supports' vertical reactions
-    nz = -clamp.foot_normal[2]  # vertical part of the foot normal (1:14 slope)
-    assert p.middle_bend_force == pytest.approx(p.clamp_force * nz + p.seat_forces.sum(), rel=1e-6)
-    # the apex moved down by the prescribed deflection
+    # the washer load: no prescribed dof, the contacts alone hold the clamp; the forces of
+    # rail foot (normal + friction), seats (normal + ties) and washer balance exactly
+    ck = res.solution.checkpoints[-1]
+    assert ck.load_factor == pytest.approx(1.0)
+    total = sum(np.asarray(f).sum(axis=0) for f in ck.contact_forces)
+    assert np.abs(total).max() <= 1e-6 * p.middle_bend_force
+    # vertical: the washer's push = the upward reactions of foot and seats
+    up = -sum(np.asarray(f)[:, 2].sum() for f in ck.contact_forces[:2])
+    assert p.middle_bend_force == pytest.approx(up, rel=1e-6)
+    # the apex followed the washer down to the contact tolerance (1 um)
     node = clamp.mesh.node_sets["middle_bend"][0]
-    assert res.u[3 * node + 2] == pytest.approx(0.012, rel=1e-12)
-    # the curve point at 6 mm: half the force (the contact set is unchanged, small strains)
+    assert res.u[3 * node + 2] == pytest.approx(0.012, abs=1e-6)
+    assert 0.0 <= p.washer_penetration <= 1e-6
+    # the foot sank into its Zw 700 pad under the two clamps of the rail seat
+    from cadfem.data.rail_pads import rail_pad
+
+    F_pad = 2.0 * p.clamp_force * nz_of(clamp)
+    assert p.pad_deflection == pytest.approx(rail_pad("Zw700").deflection(F_pad), abs=1e-6)
+    # the curve point at 6 mm: about half the force (small strains; the pad's and the
+    # friction's non-linearities are second order)
     half = res.curve[0]
     assert half.deflection == pytest.approx(0.006)
-    assert half.clamp_force == pytest.approx(0.5 * p.clamp_force, rel=1e-6)
+    assert half.clamp_force == pytest.approx(0.5 * p.clamp_force, rel=2e-2)
+
+
+def nz_of(clamp) -> float:
+    """Vertical share of the rail-foot normal (1:14 slope)."""
+    return float(-clamp.foot_normal[2])
 
 
 def test_nonlinear_preload_reduces_to_linear_at_small_deflection(clamp) -> None:

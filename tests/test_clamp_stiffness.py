@@ -1,6 +1,7 @@
-"""Clamp lateral / longitudinal stiffness on a coarse Skl 14 mesh (small strains, stuck toes):
-the mirror symmetry of the longitudinal response, linearity, and the rail-seat combination of
-the two clamps of a fastening."""
+"""Clamp lateral / longitudinal stiffness on a coarse Skl 14 mesh (small strains, stuck toes,
+the foot held at its preloaded height): the mirror symmetry of the longitudinal response,
+linearity, the rail-seat combination of the two clamps of a fastening, and the Coulomb toes
+(study Table 8: mu = 0.1), which slide once the toe force reaches mu N."""
 
 from __future__ import annotations
 
@@ -50,7 +51,10 @@ def test_lateral_rail_seat_combines_the_mirrored_clamps(lateral, longitudinal) -
     st = lateral
     assert np.all(st.clamp_force_pos > 0) and np.all(st.clamp_force_neg < 0)
     assert np.allclose(st.rail_seat_force, st.clamp_force_pos - st.clamp_force_neg, rtol=1e-12)
-    assert np.allclose(st.rail_seat_force / np.asarray(D), st.stiffness, rtol=1e-6)
+    # straight to 1e-5: the elastic seats and the washer are unilateral, so the edges of the
+    # loops' and the middle bend's contact patches move with the rail (the loop rolls on its
+    # seat), and the contacts are converged to a 1 um penetration; measured deviation 3e-6
+    assert np.allclose(st.rail_seat_force / np.asarray(D), st.stiffness, rtol=1e-5)
     # the arms run laterally: along them the clamp is stiffer than across them (study 3.2)
     assert st.stiffness > longitudinal.stiffness
 

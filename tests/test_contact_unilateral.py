@@ -13,7 +13,7 @@ import pytest
 
 from cadfem.errors import InputError
 from cadfem.fe.constraints import node_dofs
-from cadfem.fe.contact import PlaneContact, penalty_stiffness
+from cadfem.fe.contact import FRICTION_RTOL, PlaneContact, penalty_stiffness
 from cadfem.fe.material import IsotropicMaterial
 from cadfem.fe.nonlinear import (
     LinearElasticModel,
@@ -149,3 +149,71 @@ def test_bad_contact_input_is_refused() -> None:
         PlaneContact(np.array([1]), [0, 0, 0], [0, 0, 0], 1e9)
     with pytest.raises(InputError, match="penalty must be a positive"):
         PlaneContact(np.array([1]), [0, 0, 0], [0, 0, 1], -1.0)
+
+
+MU = 0.3
+
+
+def _pressed_block(order: int = 1):
+    """The hex8 block pressed by delta onto a frictional plane (mu = 0.3), top held."""
+    mesh, bottom, top = block(order)
+    model = LinearElasticModel(mesh, MAT)
+    k = penalty_stiffness(MAT.E, H / 2)
+    c = plane(bottom, penalty=k, friction=MU, friction_stiffness=0.01 * k, tolerance=1e-12)
+    delta = 1e-5
+    pressed = solve_static_nonlinear(model, prescribed_dofs=node_dofs(top),
+                                     prescribed_values=np.tile([0.0, 0.0, -delta], top.size),
+                                     contacts=[c], options=NewtonOptions(initial_step=1.0))
+    return mesh, bottom, top, model, c, pressed
+
+
+def test_friction_block_sticks_below_and_slides_at_mu_n() -> None:
+    """A block under the normal load N = E A delta / H (nu = 0) is sheared by moving its top
+    along x. Below mu N the bottom sticks: the friction force grows linearly with the shear
+    and the bottom moves only by the elastic stick; once the demand exceeds mu N, every bottom
+    node slides on the Coulomb cone and the friction force is mu N exactly (the normal force
+    does not change with nu = 0), whatever the further motion."""
+    mesh, bottom, top, model, c, pressed = _pressed_block()
+    N0 = c.normal_forces(pressed.final.contact_forces[0]).sum()
+    assert N0 == pytest.approx(MAT.E * A * 1e-5 / H, rel=1e-6)
+    # the shear that the stuck block would need to reach mu N: the block's shear stiffness
+    # G A / H in series with the stick springs (n nodes x k_f)
+    Gm = MAT.E / 2.0
+    k_stick = 1.0 / (H / (Gm * A) + 1.0 / (bottom.size * c.friction_stiffness))
+    s_lim = MU * N0 / k_stick
+    s_end = 4.0 * s_lim
+    res = solve_static_nonlinear(
+        model, prescribed_dofs=node_dofs(top), prescribed_values=np.tile([s_end, 0.0, 0.0], top.size),
+        contacts=[c], u0=pressed.final.u, multipliers0=pressed.final.multipliers,
+        checkpoints=[0.05, 0.1, 0.75, 1.0], options=NewtonOptions(initial_step=0.05, max_step=0.05))
+    fx = np.array([-np.asarray(ck.contact_forces[0])[:, 0].sum() for ck in res.checkpoints])
+    N = np.array([c.normal_forces(ck.contact_forces[0]).sum() for ck in res.checkpoints])
+    assert np.allclose(N, N0, rtol=1e-7)  # to the Newton tolerance (rtol 1e-8 of the forces)
+    # stick (0.2 and 0.4 of the limiting shear): linear, below mu N
+    assert fx[0] < MU * N0 and fx[1] < MU * N0
+    assert fx[1] == pytest.approx(2.0 * fx[0], rel=1e-6)
+    def node_ratio(ck) -> np.ndarray:  # |f_t| / (mu N) per bottom node
+        f = np.asarray(ck.contact_forces[0])
+        return np.hypot(f[:, 0], f[:, 1]) / (MU * c.normal_forces(f))
+
+    assert node_ratio(res.checkpoints[1]).max() < 1.0  # every node inside the cone
+    # slide (3 and 4 times the limiting shear): every node on the cone, the Coulomb force
+    for ck, f in zip(res.checkpoints[2:], fx[2:]):
+        # the limit mu N* uses the normal force of the previous pass, a fixed point converged
+        # to FRICTION_RTOL
+        assert np.allclose(node_ratio(ck), 1.0, rtol=FRICTION_RTOL)
+        assert f == pytest.approx(MU * N0, rel=1e-6)
+    # sliding with constant forces the strain no longer changes: from 3 to 4 times the limiting
+    # shear the whole bottom translates by the top's increment
+    du = (res.checkpoints[3].u - res.checkpoints[2].u).reshape(-1, 3)[bottom, 0]
+    assert np.allclose(du, 0.25 * s_end, rtol=1e-3)
+
+
+def test_friction_state_is_refused_when_malformed() -> None:
+    mesh, bottom, _ = block()
+    c = plane(bottom, friction=MU)
+    assert c.state_size == bottom.size * 5
+    with pytest.raises(InputError, match="contact state must have"):
+        c.forces(mesh.nodes, np.zeros(3 * mesh.n_nodes), 0.0, np.zeros(3))
+    with pytest.raises(InputError, match="friction must be a coefficient"):
+        plane(bottom, friction=-0.1)

@@ -1,18 +1,16 @@
 """Tension clamp preload: the clamp installed over the rail foot, the middle bend pushed down.
 
 Set-up (study section 5.2 / 5.6: "a displacement is applied to the middle bend of the tension
-clamp instead of using a predefined load"):
+clamp instead of using a predefined load"): the sleeper screw's washer, a rigid plane over the
+middle bend, moves down by the deflection delta and presses the middle bend through contact;
+the toes bear on the rail foot (unilateral contact, Coulomb friction 0.1, the foot sinking into
+its rail pad); the loops rest on the elastic plastic of the angle guide plate
+(:mod:`cadfem.analyses.clamp_supports`, the recipe's ``[supports]``).
 
-- the middle-bend apex (node set ``middle_bend``) is moved down by the deflection delta
-  (z is downward, so u_z = +delta); its horizontal motion is free;
-- the toes (``toe_1``, ``toe_2``) bear on the rigid rail-foot plane (1:14) through unilateral
-  frictionless contact (penalty + augmented Lagrange);
-- the loops (``loop_1``, ``loop_2``) rest on the guide-plate seat (unilateral contact) and the
-  loop nodes next to the seat (``loop_pins``) are held horizontally by the groove.
-
-The clamp force is the sum of the two toe forces; the rail-seat force counts the two clamps of
-a fastening. The deflection is applied as one continuation (nonlinear: TL St Venant-Kirchhoff;
-linear: small strains, the same contact) and the state is kept at every curve point.
+The clamp force is the sum of the two toe forces (normal to the foot); the rail-seat force
+counts the two clamps of a fastening. The deflection is applied as one continuation (nonlinear:
+TL St Venant-Kirchhoff; linear: small strains, the same contacts) and the state is kept at
+every curve point.
 """
 
 from __future__ import annotations
@@ -23,10 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cadfem.analyses.clamp_supports import ClampSupports, SupportSpec, clamp_supports, support_spec
 from cadfem.components.clamp import ClampModel
 from cadfem.errors import InputError
-from cadfem.fe.constraints import node_dofs
-from cadfem.fe.contact import PlaneContact, penalty_stiffness
 from cadfem.fe.material import IsotropicMaterial
 from cadfem.fe.nonlinear import (
     LinearElasticModel,
@@ -37,51 +34,8 @@ from cadfem.fe.nonlinear import (
     von_mises,
 )
 
-#: order of the contacts built by :func:`clamp_supports`
-CONTACT_NAMES = ("toe 1", "toe 2", "loop 1", "loop 2")
-
-
-@dataclass(frozen=True)
-class ClampSupports:
-    """Boundary conditions of an installed clamp.
-
-    contacts : PlaneContact for toe 1, toe 2 (rail foot), loop 1, loop 2 (guide-plate seat)
-    pin_dofs : (k,) x and y dofs of the loop nodes held by the groove
-    load_dofs : (m,) z dofs of the middle-bend apex nodes
-    """
-
-    contacts: tuple[PlaneContact, ...]
-    pin_dofs: np.ndarray
-    load_dofs: np.ndarray
-
-
-def clamp_supports(cm: ClampModel, *, foot_motion: Sequence[float] = (0.0, 0.0, 0.0),
-                   stuck_toes: Sequence[np.ndarray] | None = None,
-                   anchors: Sequence[np.ndarray] | None = None) -> ClampSupports:
-    """Contacts and constraints of the clamp ``cm`` (see the module docstring).
-
-    foot_motion : (3,) rail-foot translation reached at load factor 1 [m]
-    stuck_toes : per toe, (k,) bool: nodes tied tangentially to the foot (no sliding)
-    anchors : per toe, (k, 3) positions [m] of the foot points the stuck nodes are tied to
-    """
-    mesh = cm.mesh
-    a = cm.recipe.raw.get("analysis", {})
-    factor = float(a.get("penalty_factor", 50.0))
-    tol = float(a.get("contact_tolerance_m", 1e-6))
-    k = penalty_stiffness(cm.recipe.material.E, cm.recipe.mesh.layer, factor)
-    contacts = []
-    for i, name in enumerate(("toe_1", "toe_2")):
-        contacts.append(PlaneContact(
-            mesh.node_sets[name], cm.foot_point, cm.foot_normal, k, motion=np.asarray(foot_motion),
-            stuck=None if stuck_toes is None else stuck_toes[i],
-            anchors=None if anchors is None else anchors[i],
-            tolerance=tol, name=f"rail foot / {name}"))
-    for name in ("loop_1", "loop_2"):
-        contacts.append(PlaneContact(mesh.node_sets[name], cm.seat_point, cm.seat_normal, k,
-                                     tolerance=tol, name=f"guide-plate seat / {name}"))
-    pins = node_dofs(mesh.node_sets["loop_pins"], "xy")
-    load = node_dofs(mesh.node_sets["middle_bend"], "z")
-    return ClampSupports(tuple(contacts), pins, load)
+__all__ = ["ClampSupports", "PreloadPoint", "PreloadResult", "clamp_supports", "fe_model",
+           "material_of", "preload_analysis", "support_spec"]
 
 
 def material_of(cm: ClampModel) -> IsotropicMaterial:
@@ -100,13 +54,20 @@ def fe_model(cm: ClampModel, kinematics: str) -> TotalLagrangianSVK:
 
 @dataclass(frozen=True)
 class PreloadPoint:
-    """The clamp at one middle-bend deflection: deflection [m], toe forces (2,) [N] (normal to
-    the foot), seat forces (2,) [N], middle-bend force [N] (the load that holds it down)."""
+    """The clamp at one middle-bend deflection: deflection (washer travel) [m], toe forces (2,)
+    [N] (normal to the foot), seat forces (2,) [N] (normal), middle-bend force [N] (the load
+    that holds it down), pad deflection [m] (the rail foot's settlement into its pad), toe
+    friction forces (2,) [N] (tangential, magnitude of the sum per toe), washer penetration [m]
+    (the largest penetration of a middle-bend node into the washer plane; 0 with the point
+    load): the middle bend's own travel under the washer is the deflection less this."""
 
     deflection: float
     toe_forces: np.ndarray
     seat_forces: np.ndarray
     middle_bend_force: float
+    pad_deflection: float = 0.0
+    toe_friction: np.ndarray | None = None
+    washer_penetration: float = 0.0
 
     @property
     def clamp_force(self) -> float:
@@ -125,6 +86,7 @@ class PreloadResult:
     stress : (n_nodes, 6) nodal Cauchy stress there [Pa] (Voigt xx, yy, zz, yz, xz, xy)
     multipliers : contact multipliers there (for continuing from this state)
     solution : the NonlinearResult (steps, residuals); wall_s : solve time [s]
+    spec : the SupportSpec of the boundary conditions
     """
 
     clamp: ClampModel
@@ -137,11 +99,17 @@ class PreloadResult:
     multipliers: tuple[np.ndarray, ...]
     solution: NonlinearResult
     wall_s: float
+    spec: SupportSpec | None = None
 
     @property
     def von_mises(self) -> np.ndarray:
         """(n_nodes,) von Mises stress [Pa]."""
         return von_mises(self.stress)
+
+    @property
+    def washer_penetration(self) -> float:
+        """Penetration of the middle bend into the washer at the requested deflection [m]."""
+        return self.at.washer_penetration
 
     def max_von_mises(self) -> tuple[float, int]:
         """Largest nodal von Mises stress [Pa] and its node."""
@@ -150,13 +118,27 @@ class PreloadResult:
         return float(vm[i]), i
 
 
-def _point(sup: ClampSupports, ck, deflection: float) -> PreloadPoint:
-    normals = [c.normal_forces(f) for c, f in zip(sup.contacts, ck.contact_forces)]
-    toes = np.array([normals[0].sum(), normals[1].sum()])
-    seats = np.array([normals[2].sum(), normals[3].sum()])
-    # the support holds the apex down: its force on the clamp is +z (down) [N]
-    mb = float(ck.reactions[sup.load_dofs].sum())
-    return PreloadPoint(deflection, toes, seats, mb)
+def _point(sup: ClampSupports, X: np.ndarray, ck, deflection: float) -> PreloadPoint:
+    """The PreloadPoint of a checkpoint ``ck`` (X: (n_nodes, 3) reference coordinates [m])."""
+    foot, seat = sup.contacts[sup.foot], sup.contacts[sup.seat]
+    f_foot = np.asarray(ck.contact_forces[sup.foot])
+    N_foot = foot.normal_forces(f_foot)
+    N_seat = seat.normal_forces(ck.contact_forces[sup.seat])
+    toes = np.array([N_foot[m].sum() for m in sup.toe_masks])
+    seats = np.array([N_seat[m].sum() for m in sup.seat_masks])
+    tang = f_foot - N_foot[:, None] * foot.normal[None, :]
+    fric = np.array([float(np.linalg.norm(tang[m].sum(axis=0))) for m in sup.toe_masks])
+    if sup.washer is not None:  # the washer's force on the clamp, along +z (down) [N]
+        mb = float(np.asarray(ck.contact_forces[sup.washer])[:, 2].sum())
+    else:  # the support holds the apex down: its force on the clamp is +z (down) [N]
+        mb = float(ck.reactions[sup.prescribed_dofs[-1:]].sum())
+    w = foot.support_deflection(ck.multipliers[sup.foot])
+    pen = 0.0
+    if sup.washer is not None:
+        wc = sup.contacts[sup.washer]
+        g = wc.gaps(X, ck.u, ck.load_factor)
+        pen = max(0.0, float(-g.min()))
+    return PreloadPoint(deflection, toes, seats, mb, w, fric, pen)
 
 
 def preload_analysis(
@@ -166,15 +148,18 @@ def preload_analysis(
     kinematics: str = "nonlinear",
     curve: Sequence[float] | None = None,
     options: NewtonOptions | None = None,
+    spec: SupportSpec | None = None,
 ) -> PreloadResult:
     """Install the clamp with a middle-bend deflection and solve.
 
     cm : the clamp (cadfem.components.clamp.build_clamp)
-    deflection : middle-bend deflection delta [m] (> 0, downwards)
+    deflection : middle-bend deflection delta [m] (> 0, downwards): the washer's travel
     kinematics : ``"nonlinear"`` (default) or ``"linear"``
     curve : further deflections [m] at which the load-deflection curve is recorded (the
         solve runs to the largest of them and ``deflection``)
-    options : NewtonOptions (default: steps of at most 1/12 of the largest deflection)
+    options : NewtonOptions (default: first step 1/12, steps of at most 1/8 of the largest
+        deflection)
+    spec : the boundary conditions (default: the recipe's ``[supports]``)
 
     Returns PreloadResult. Raises SolverError (with the deflection reached) if Newton fails.
     """
@@ -182,10 +167,8 @@ def preload_analysis(
         raise InputError(f"deflection must be a positive length [m], got {deflection!r}")
     pts = sorted(set([float(deflection)] + [float(d) for d in (curve or ()) if d > 0]))
     dmax = pts[-1]
-    sup = clamp_supports(cm)
     model = fe_model(cm, kinematics)
-    dofs = np.concatenate([sup.pin_dofs, sup.load_dofs])
-    values = np.concatenate([np.zeros(sup.pin_dofs.size), np.full(sup.load_dofs.size, dmax)])
+    sup = clamp_supports(cm, spec=spec, deflection=dmax)
     opts = options or NewtonOptions(initial_step=1.0 / 12, max_step=0.125, min_step=1e-3)
 
     def describe(lam: float) -> str:
@@ -193,12 +176,12 @@ def preload_analysis(
 
     t0 = time.perf_counter()
     sol = solve_static_nonlinear(
-        model, prescribed_dofs=dofs, prescribed_values=values, contacts=sup.contacts,
-        checkpoints=[d / dmax for d in pts], options=opts, describe_load=describe)
+        model, prescribed_dofs=sup.prescribed_dofs, prescribed_values=sup.prescribed_values,
+        contacts=sup.contacts, checkpoints=[d / dmax for d in pts], options=opts, describe_load=describe)
     wall = time.perf_counter() - t0
-    points = tuple(_point(sup, ck, d) for ck, d in zip(sol.checkpoints, pts))
+    points = tuple(_point(sup, cm.mesh.nodes, ck, d) for ck, d in zip(sol.checkpoints, pts))
     k = pts.index(float(deflection))
     ck = sol.checkpoints[k]
     stress = model.stress_at_nodes(ck.u)
     return PreloadResult(cm, kinematics, float(deflection), points[k], points, ck.u, stress,
-                         ck.multipliers, sol, wall)
+                         ck.multipliers, sol, wall, sup.spec)

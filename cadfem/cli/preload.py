@@ -101,7 +101,13 @@ def preload_summary(res: Any, linear: Any | None = None) -> dict[str, Any]:
         "wire_diameter_m": cm.clamp.wire_diameter,
         "centerline_length_m": cm.clamp.length,
         "deflection_mm": res.deflection * 1e3,
-        "middle_bend_mm": float(res.u[3 * load_node + 2]) * 1e3,
+        # the installation deflection: the travel of the washer (or, with the point load, of
+        # the apex node) that presses the middle bend down
+        "middle_bend_mm": res.deflection * 1e3,
+        # what the apex node itself moved: the washer travel less the contact penetration
+        # (augmented Lagrange, <= contact_tolerance_m) and less any tilt of the middle bend
+        "middle_bend_node_mm": float(res.u[3 * load_node + 2]) * 1e3,
+        "washer_penetration_mm": res.washer_penetration * 1e3,
         "toe_forces_N": [float(v) for v in res.at.toe_forces],
         "clamp_force_N": res.at.clamp_force,
         "rail_seat_force_N": 2.0 * res.at.clamp_force,

@@ -339,7 +339,9 @@ class NewtonOptions:
     initial_step, min_step, max_step : load-factor increments (min_step: give up below it)
     grow : factor on the step after a step that needed at most ``easy_iterations``
     divergence : a residual this many times the step's first one counts as divergence
-    max_augmentations : augmented-Lagrange multiplier updates per step (0: pure penalty)
+    max_augmentations : contact state updates per step (augmented-Lagrange multipliers,
+        friction, obstacle supports; 0: pure penalty)
+    backtracks : halvings of a Newton step that did not reduce the residual (0: none)
     backend : sparse factorization backend (cadfem.fe.linsolve)
     """
 
@@ -353,6 +355,7 @@ class NewtonOptions:
     easy_iterations: int = 5
     divergence: float = 1e8
     max_augmentations: int = 6
+    backtracks: int = 4
     backend: str = "auto"
 
 
@@ -373,7 +376,9 @@ class Checkpoint:
     u : (n_dof,) displacements [m]
     reactions : (n_dof,) forces of the prescribed-dof supports on the body [N] (zero elsewhere)
     contact_forces : per contact, (k, 3) forces of the obstacle on its nodes [N]
-    multipliers : per contact, (k,) augmented-Lagrange multipliers [N]
+    multipliers : per contact, its state: (k,) augmented-Lagrange multipliers [N], followed by
+        the friction anchors and the support deflection where the contact has them
+        (cadfem.fe.contact.PlaneContact)
     """
 
     load_factor: float
@@ -443,7 +448,8 @@ def solve_static_nonlinear(
     forces : (n_dof,) nodal forces [N] at lambda = 1 (dead loads), or None
     contacts : cadfem.fe.contact objects (their obstacle moves with lambda)
     u0 : (n_dof,) initial (converged) state [m], default 0
-    multipliers0 : initial augmented-Lagrange multipliers per contact (default 0)
+    multipliers0 : initial contact states per contact (augmented-Lagrange multipliers,
+        friction anchors, support deflection; default: each contact's untouched state)
     checkpoints : increasing load factors (0 < lambda) at which the state is recorded
     options : NewtonOptions
     describe_load : lambda -> text for error messages (e.g. "7.6 mm of 12 mm")
@@ -471,19 +477,25 @@ def solve_static_nonlinear(
     free_mask = np.ones(n)
     free_mask[pd] = 0.0
     contacts = list(contacts)
-    mult0 = [np.zeros(c.n_nodes) for c in contacts] if multipliers0 is None else [
+    mult0 = [_initial_state(c) for c in contacts] if multipliers0 is None else [
         np.asarray(m, dtype=np.float64).copy() for m in multipliers0]
+    mult0 = [c.prepare(model.mesh.nodes, base, 0.0, m) if hasattr(c, "prepare") else m
+             for c, m in zip(contacts, mult0)]
     backend_used = ""
+    floor = max(options.atol, _roundoff_floor(contacts, model.mesh.nodes))
 
     def system(u: np.ndarray, lam: float, mult: list[np.ndarray], tangent: bool = True,
                keep: list[np.ndarray] | None = None):
         f, kdata = model.evaluate(u, tangent=tangent)
         fc_total = np.zeros(n)
         fcs = []
+        system.kept_tension = False  # a node held in contact by ``keep`` pulls on its obstacle
         for i, (c, m) in enumerate(zip(contacts, mult)):
             fc, blocks = c.forces(model.mesh.nodes, u, lam, m, None if keep is None else keep[i])
             fcs.append(fc)
             fc_total += _node_vector(c.nodes, fc, n)
+            if keep is not None and np.any(keep[i] & (c.normal_forces(fc) < 0.0)):
+                system.kept_tension = True
             if tangent:
                 model.pattern.add_nodal_blocks(kdata, c.nodes, blocks)
         r = f - lam * fext - fc_total
@@ -504,6 +516,16 @@ def solve_static_nonlinear(
         backend_used = fac.backend
         return fac
 
+    def factor_for(kdata: np.ndarray):
+        """(K, factorization) of the tangent block data; reuses the last factorization when the
+        tangent is exactly the same (small strains with an unchanged contact set)."""
+        if "kdata" in last and np.array_equal(kdata, last["kdata"]):
+            return last["K"], last["fac"]
+        K = model.tangent(kdata)
+        fac = solver_of(K)
+        last["kdata"] = kdata
+        return K, fac
+
     def newton(state: _State, lam: float) -> tuple[_State, list[float]]:
         u = state.u.copy()
         mult = [m.copy() for m in state.multipliers]
@@ -519,34 +541,59 @@ def solve_static_nonlinear(
             rhs = -(last["K"] @ du_p) * free_mask
             u = u + du_p + last["fac"].solve(rhs) * free_mask
         history: list[float] = []
-        # contacts closed at the start state stay closed for the first iteration
-        keep = [c.normal_forces(c.forces(model.mesh.nodes, state.u, state.lam, m)[0]) > 0.0
+        # contacts closed at the start state stay closed for the first iteration of the step,
+        # and those closed at a converged pass for the first iteration after a state update
+        # (augmented-Lagrange multipliers, friction anchors, a moved obstacle support): the
+        # contact follows the change instead of letting go and snapping back
+        keep = [_in_contact(c, model.mesh.nodes, state.u, state.lam, m)
                 for c, m in zip(contacts, state.multipliers)]
         for _aug in range(max(options.max_augmentations, 0) + 1):
             r0 = None
+            reuse = _aug > 0
+            prev = None
+            back = None  # (u before the last step, the step, residual before it, halvings)
             for it in range(options.max_iterations + 1):
-                r, kdata, fcs, fint = system(u, lam, mult, keep=keep if (it == 0 and _aug == 0) else None)
+                held = keep if it == 0 else None
+                r, kdata, fcs, fint = system(u, lam, mult, keep=held)
                 rn = float(np.linalg.norm(r * free_mask))
+                # backtracking: a step that did not reduce the residual is halved (up to
+                # options.backtracks times): it stops the active-set cycles of unilateral
+                # contact, where two contact sets send Newton back and forth
+                while (back is not None and not (rn < back[2]) and back[3] < options.backtracks):
+                    back = (back[0], 0.5 * back[1], back[2], back[3] + 1)
+                    u = back[0] + back[1]
+                    r, kdata, fcs, fint = system(u, lam, mult)
+                    rn = float(np.linalg.norm(r * free_mask))
                 if not np.isfinite(rn):
                     raise _StepFailed("the residual is not finite")
+                if prev is not None and prev[1] and rn <= 0.25 * prev[0]:
+                    reuse = True  # the reused factorization still converges fast: keep it
+                prev = (rn, reuse)
                 history.append(rn)
                 r0 = rn if r0 is None else r0
-                tol = max(options.rtol * scale_of(r, fint, lam, fcs), options.atol)
-                if rn <= tol:
+                tol = max(options.rtol * scale_of(r, fint, lam, fcs), floor)
+                if rn <= tol and not (held is not None and system.kept_tension):
                     break
                 if rn > options.divergence * max(r0, tol):
                     raise _StepFailed(f"the residual grew to {rn:.3g} N")
                 if it == options.max_iterations:
                     raise _StepFailed(f"no convergence in {options.max_iterations} iterations "
                                       f"(residual {rn:.3g} N > {tol:.3g} N)")
-                K = model.tangent(kdata)
-                fac = solver_of(K)
+                if reuse and "fac" in last:
+                    # after a state update the change is small: a step with the last
+                    # factorization first (refactorized if it does not cut the residual 4x)
+                    K, fac = last["K"], last["fac"]
+                else:
+                    K, fac = factor_for(kdata)
                 du = fac.solve(-r * free_mask) * free_mask
+                back = (u, du, rn, 0) if held is None else None
                 u = u + du
                 last["K"], last["fac"] = K, fac
+                reuse = False
             if _aug == max(options.max_augmentations, 0):
                 break  # the state returned is always converged with the multipliers returned
             changed = False
+            keep = [_in_contact(c, model.mesh.nodes, u, lam, m) for c, m in zip(contacts, mult)]
             for i, c in enumerate(contacts):
                 new, done = c.augment(model.mesh.nodes, u, lam, mult[i])
                 if not done:
@@ -580,7 +627,9 @@ def solve_static_nonlinear(
                     ) from None
                 continue
             steps.append(StepRecord(lam, tuple(history), cuts))
-            state = new_state
+            state = _State(new_state.u, new_state.lam, [
+                c.commit(model.mesh.nodes, new_state.u, lam, m) if hasattr(c, "commit") else m
+                for c, m in zip(contacts, new_state.multipliers)])
             if len(history) - 1 <= options.easy_iterations:
                 step = min(step * options.grow, options.max_step * targets[-1])
         r, _, fcs, _ = system(state.u, state.lam, state.multipliers, tangent=False)
@@ -589,6 +638,38 @@ def solve_static_nonlinear(
         records.append(Checkpoint(state.lam, state.u.copy(), reactions, tuple(fcs),
                                   tuple(m.copy() for m in state.multipliers)))
     return NonlinearResult(tuple(records), tuple(steps), model.kinematics, backend_used)
+
+
+def _roundoff_floor(contacts, X: np.ndarray) -> float:
+    """The round-off level of the contact residual [N]: a contact force ``k g`` with the gap
+    ``g = n . (X + u - p)`` evaluated at coordinates of size |X| carries an error of about
+    eps |X| k per node (the displacement's low bits are lost in X + u), so a residual norm
+    below ``eps |X| k sqrt(nodes)`` cannot be asked for. Only this matters at loads so small
+    that the rtol criterion falls below it (e.g. a clamp pressed by a few micrometres, a
+    penalty of 1e11 N/m and |X| ~ 0.2 m: ~1e-5 N)."""
+    out = 0.0
+    for c in contacts:
+        k = getattr(c, "penalty", None)
+        nodes = getattr(c, "nodes", None)
+        if k is None or nodes is None:
+            continue
+        kmax = float(np.max(np.abs(np.asarray(k, dtype=np.float64))))
+        xmax = float(np.abs(X[nodes]).max(initial=0.0)) + float(np.abs(np.asarray(c.point)).max(initial=0.0))
+        out += float(np.finfo(np.float64).eps) * kmax * xmax * np.sqrt(nodes.size)
+    return out
+
+
+def _in_contact(contact, X: np.ndarray, u: np.ndarray, lam: float, state: np.ndarray) -> np.ndarray:
+    """(k,) bool: the contact's nodes in contact (loaded or touching)."""
+    if hasattr(contact, "in_contact"):
+        return contact.in_contact(X, u, lam, state)
+    return contact.normal_forces(contact.forces(X, u, lam, state)[0]) > 0.0
+
+
+def _initial_state(contact) -> np.ndarray:
+    """The state of an untouched contact (its ``initial_multipliers()``, else zero multipliers)."""
+    init = getattr(contact, "initial_multipliers", None)
+    return np.asarray(init(), dtype=np.float64) if init is not None else np.zeros(contact.n_nodes)
 
 
 def _node_vector(nodes: np.ndarray, f: np.ndarray, n_dof: int) -> np.ndarray:
