@@ -166,7 +166,8 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
     pad = parts["pad"]
     off = sol.seats.offset[pad]
     forces["pad_resultant_N"] = float(f[pad].sum())
-    forces["pad_moment_about_x_Nm"] = float(-(f[pad] * off[:, 1]).sum())
+    # the moment the pad pressure resists about the seat x axis (equal to the load roll moment)
+    forces["pad_moment_about_x_Nm"] = float((f[pad] * off[:, 1]).sum())
     forces["pad_points_lifted"] = int(np.count_nonzero(f[pad] <= 0.0))
     forces["pad_min_deflection_mm"] = float((m[pad] + sol.seats.d0[pad]).min() * 1e3)
     forces["pad_max_deflection_mm"] = float((m[pad] + sol.seats.d0[pad]).max() * 1e3)

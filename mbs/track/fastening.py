@@ -94,11 +94,12 @@ def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int
     parts["pad"] = slice(n0, len(spec))
     k_shear = r.number("pad", "shear_ratio") * setup.pad_secant_N_per_m()
     mu = r.number("pad", "friction")
+    law = "friction" if r.data["pad"].get("shear_law", "friction") == "friction" else "linear"
     lumped = setup.lateral_lumped_N_per_m
     n0 = len(spec)
     for axis in ("x", "y") if lumped is None else ("x",):
         for i, (p, wi) in enumerate(zip(pts, w)):
-            spec.add(f"{label}.pad_shear_{axis}[{i}]", ia, ib, axis, +1.0, p, "friction", k=k_shear * float(wi),
+            spec.add(f"{label}.pad_shear_{axis}[{i}]", ia, ib, axis, +1.0, p, law, k=k_shear * float(wi),
                      w=float(wi), mu=mu, group=group)
     parts["pad_shear"] = slice(n0, len(spec))
 

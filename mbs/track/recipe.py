@@ -45,6 +45,8 @@ BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
 }
 INTEGER_KEYS = {("pad", "points_across"), ("pad", "points_along"), ("clamps", "per_rail_seat")}
 SLEEPERS = ("rigid", "elastic")
+#: pad shear: elastic springs limited by Coulomb friction on the pad force, or elastic without limit
+SHEAR_LAWS = ("friction", "elastic")
 
 
 @dataclass(frozen=True)
@@ -108,6 +110,8 @@ def _validate(data: Mapping[str, Any], where: str) -> None:
             raise InputError(f"{where}: [{section}] {key} = {v!r} is outside its physical range {lo:g}..{hi:g}")
         if (section, key) in INTEGER_KEYS and float(v) != int(v):
             raise InputError(f"{where}: [{section}] {key} must be a whole number, got {v!r}")
+    if data["pad"].get("shear_law", "friction") not in SHEAR_LAWS:
+        raise InputError(f"{where}: [pad] shear_law = {data['pad'].get('shear_law')!r}; valid: {', '.join(SHEAR_LAWS)}")
     if data["sleeper"].get("default") not in SLEEPERS:
         raise InputError(f"{where}: [sleeper] default = {data['sleeper'].get('default')!r}; valid: {', '.join(SLEEPERS)}")
     if not isinstance(data["guide_plate"].get("reinforced"), bool):

@@ -14,12 +14,12 @@ generalized force is ``Q = -sum f dm/dv``):
 
 ``linear``     ``f = lf F0 + k m`` (a preloaded spring: a clamp toe pushing down with F0; lf the
                static solver's load factor)
-``pad``        ``f = w F_pad(m + d0)`` for ``m + d0 > 0``, else 0: a share w of the rail pad's
+``pad``        ``f = w F_pad(m + d0)`` for ``m + d0 > 0``, else ``eps w k_pad(0) (m + d0)``: a share w of the rail pad's
                force-deflection table at a Gauss point of its footprint (d0: the deflection at
                the start, so the assembled pad starts compressed)
 ``gap``        ``f = k (m - g0)`` for ``m > g0``, else 0: a unilateral contact after the gap g0
-``friction``   ``f = clip(k (m - slip), -mu w N, mu w N)``: an elastic shear spring limited by
-               Coulomb friction, N the current pad force of the element's rail seat (``group``),
+``friction``   ``f = clip(k (m - slip), -mu w N, mu w N) + eps k (m - slip)``: an elastic shear spring
+               limited by Coulomb friction (eps = REGULARIZATION keeps the tangent regular), N the current pad force of the element's rail seat (``group``),
                w its share; ``commit`` updates the slip after a converged load increment
 
 ``linear``, ``pad`` and ``gap`` derive from a potential (reported by :meth:`potential`);
@@ -40,6 +40,9 @@ from mbs.forces.base import Entry, ForceSet, scatter
 from mbs.forces.table import Table1D
 
 LAWS = ("linear", "pad", "gap", "friction")
+#: share of the stiffness that a sliding (or unloaded) friction element and a lifted pad point keep, so
+#: that the static tangent stays regular where the pad carries no normal force yet (effect ~1e-6)
+REGULARIZATION = 1e-6
 AXES = {"x": 0, "y": 1, "z": 2}
 
 
@@ -123,6 +126,7 @@ class SeatForces(ForceSet):
         if self._is["pad"].any() and pad_table is None:
             raise InputError("seat elements with law 'pad' need a pad table")
         self._n_groups = int(self.group.max()) + 1 if self.n else 0
+        self._pad_k0 = float(pad_table(np.array([0.0]))[1][0]) if pad_table is not None else 0.0
         #: True: the static solver's load factor scales the preloads F0 (installing the clamps);
         #: False: the preloads act in full (a later load stage on the installed fastening)
         self.preload_scaled = True
@@ -158,7 +162,9 @@ class SeatForces(ForceSet):
         sel = self._is["pad"]
         if sel.any():
             delta = m[sel] + self.d0[sel]
-            f[sel] = np.where(delta > 0.0, self.w[sel] * self.pad_table(np.maximum(delta, 0.0))[0], 0.0)
+            k0 = self._pad_k0 * self.w[sel]
+            f[sel] = np.where(delta > 0.0, self.w[sel] * self.pad_table(np.maximum(delta, 0.0))[0],
+                              REGULARIZATION * k0 * delta)
         return f
 
     def group_normal(self, f_pad: np.ndarray) -> np.ndarray:
@@ -176,7 +182,8 @@ class SeatForces(ForceSet):
         if fr.any():
             N = self.group_normal(f)[self.group[fr]]
             lim = self.mu[fr] * self.w[fr] * np.maximum(N, 0.0)
-            f[fr] = np.clip(self.k[fr] * (m[fr] - self.slip[fr]), -lim, lim)
+            el = self.k[fr] * (m[fr] - self.slip[fr])
+            f[fr] = np.clip(el, -lim, lim) + REGULARIZATION * el
         return f
 
     # ------------------------------------------------------------------ ForceSet
@@ -201,9 +208,11 @@ class SeatForces(ForceSet):
         V += float(np.sum(0.5 * self.k[gap] * pen ** 2))
         sel = self._is["pad"]
         if sel.any():
-            delta = np.maximum(m[sel] + self.d0[sel], 0.0)
-            d0 = np.maximum(self.d0[sel], 0.0)
-            V += float(np.sum(self.w[sel] * (self.pad_table.integral(delta) - self.pad_table.integral(d0))))
+            raw, raw0 = m[sel] + self.d0[sel], self.d0[sel]
+            delta, d0 = np.maximum(raw, 0.0), np.maximum(raw0, 0.0)
+            k0 = REGULARIZATION * self._pad_k0 * self.w[sel]
+            V += float(np.sum(self.w[sel] * (self.pad_table.integral(delta) - self.pad_table.integral(d0))
+                              + 0.5 * k0 * (np.minimum(raw, 0.0) ** 2 - np.minimum(raw0, 0.0) ** 2)))
         return V
 
     def commit(self, ms: MarkerStates) -> None:
@@ -214,7 +223,9 @@ class SeatForces(ForceSet):
         m = self.measures(ms)[0]
         f = self.forces(m)
         k = np.where(self.k[fr] > 0.0, self.k[fr], 1.0)
-        self.slip[fr] = np.where(self.k[fr] > 0.0, m[fr] - f[fr] / k, self.slip[fr])
+        # f = clip(el) + eps el: the clipped part is f - eps k (m - slip)
+        f_clip = f[fr] - REGULARIZATION * self.k[fr] * (m[fr] - self.slip[fr])
+        self.slip[fr] = np.where(self.k[fr] > 0.0, m[fr] - f_clip / k, self.slip[fr])
 
     def reset(self) -> None:
         """Forget the friction history (a fresh assembly)."""

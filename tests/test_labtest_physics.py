@@ -1,0 +1,113 @@
+"""Virtual lab test physics: a rail seat with linear springs against hand calculations, and a
+rail on infinitely stiff supports against the FE model's own web bending (coarse rail body)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from test_labtest_common import COARSE, coarse_lab_body, frozen_components  # noqa: F401  (fixtures)
+
+from cadfem.data.rail_pads import RailPad
+from mbs.analyses.labtest import (
+    LOAD_INTERFACE,
+    LOAD_REFERENCE_M,
+    RAIL_RECIPE,
+    SEAT_INTERFACE,
+    load_resultant,
+    summarize,
+)
+from mbs.track.assembly import solve_rail_on_seats
+from mbs.track.fastening import FasteningSetup
+from mbs.track.params import ClampFigures
+from mbs.track.recipe import load_fastening_recipe
+
+FOOT_Z = 0.172
+
+
+def linear_setup(k_v: float, shear_ratio: float) -> FasteningSetup:
+    """No clamps, no guide plates (their gaps never close), a linear pad k_v [N/m] with elastic shear."""
+    rec = load_fastening_recipe(overrides={"clamps.per_rail_seat": 0, "pad.shear_ratio": shear_ratio,
+                                           "pad.shear_law": "elastic", "guide_plate.gap_m": 0.01})
+    d = np.array([0.0, 1.0])
+    pad = RailPad("linear", 0.18, 0.15, 0.007, d, k_v * d, k_v, 1.0, "test: linear pad")
+    clamp = ClampFigures("none", 0.0, 0.0, 0.0, 0.0, 0.0, 0.05, 0.0, 0.02, {})
+    return FasteningSetup(pad, 1.0, clamp, 0.0, None, 1.0, rec)
+
+
+def test_rail_seat_is_a_rigid_body_on_springs(coarse_lab_body):  # noqa: F811
+    """Clamps and guide plates removed, a linear pad: the rail seat moves as a rigid foot on the
+    pad's vertical, rotational (k b^2 / 12) and shear springs carrying the load's resultant."""
+    k_v, ratio = 300e6, 0.2
+    setup = linear_setup(k_v, ratio)
+    P, alpha, X = 30e3, math.radians(20.0), 0.05
+    load = load_resultant(P, alpha, X, setup.recipe)
+    sol = solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load])
+    out = summarize(sol, setup)
+    assert out["element_forces"]["pad_points_lifted"] == 0
+    # hand calculation: resultant moved to the seat reference (foot underside below the load)
+    F = np.asarray(load.force_N)
+    seat = np.array([LOAD_REFERENCE_M[0], 0.0, FOOT_Z])
+    M = np.asarray(load.torque_Nm) + np.cross(np.asarray(LOAD_REFERENCE_M) - seat, F)
+    b = setup.recipe.number("rail_foot", "width_m")
+    k_s = ratio * k_v
+    theta = M[0] / (k_v * b**2 / 12.0)
+    assert out["rail_foot_vertical_mm"] == pytest.approx(F[2] / k_v * 1e3, rel=1e-5)
+    assert out["rail_foot_lateral_mm"] == pytest.approx(F[1] / k_s * 1e3, rel=1e-5)
+    assert math.radians(out["rail_rotation_deg"]) == pytest.approx(theta, rel=1e-4)
+    # the pad's resultant and moment balance the load (exact statics of one rail seat)
+    assert out["element_forces"]["pad_resultant_N"] == pytest.approx(F[2], rel=1e-8)
+    assert out["element_forces"]["pad_moment_about_x_Nm"] == pytest.approx(M[0], rel=1e-6)
+
+
+def _fe_head_displacement(load) -> float:
+    """Gauge-point lateral displacement [m] of the coarse FE rail with the seat patch fixed and the
+    load spread over the load patch as the rbe3 coupling spreads it (cadfem FE, no reduction)."""
+    from cadfem.build import build_component
+    from cadfem.fe.assembly import assemble
+    from cadfem.fe.constraints import node_dofs
+    from cadfem.fe.static import solve_static
+    from cadfem.recipe import load_recipe
+    from cadfem.reduce.component import recipe_material, tributary_areas
+    from cadfem.reduce.selectors import interfaces_from_recipe
+
+    recipe = load_recipe(RAIL_RECIPE).with_overrides(layer=float(COARSE[1]) * 1e-3)
+    mesh = build_component(recipe).mesh
+    itfs = {i.name: i for i in interfaces_from_recipe(recipe.raw, "labtest", mesh.nodes, mesh.node_sets,
+                                                       where="test", area_weights=lambda s: tributary_areas(mesh, s))}
+    K = assemble(mesh, recipe_material(recipe)).K
+    seat, patch = itfs[SEAT_INTERFACE], itfs[LOAD_INTERFACE]
+    # rbe3 load distribution: f_j = w_j G_j (sum w G^T G)^-1 [F; M], G_j = [I, -(x_j - r)~]
+    rel = mesh.nodes[patch.nodes] - patch.reference
+    G = np.zeros((rel.shape[0], 3, 6))
+    G[:, :, :3] = np.eye(3)
+    G[:, 0, 4], G[:, 0, 5] = rel[:, 2], -rel[:, 1]
+    G[:, 1, 3], G[:, 1, 5] = -rel[:, 2], rel[:, 0]
+    G[:, 2, 3], G[:, 2, 4] = rel[:, 1], -rel[:, 0]
+    A = np.einsum("n,nci,ncj->ij", patch.weights, G, G)
+    lam = np.linalg.solve(A, np.concatenate([load.force_N, load.torque_Nm]))
+    f = np.zeros(K.shape[0])
+    f[node_dofs(patch.nodes)] = np.einsum("n,nci,i->nc", patch.weights, G, lam).ravel()
+    u = solve_static(K, f, fixed_dofs=node_dofs(seat.nodes))
+    up = u.reshape(-1, 3)[patch.nodes]
+    tr = np.linalg.solve(A, np.einsum("n,nci,nc->i", patch.weights, G, up))  # rbe3 fit [t, theta]
+    gauge = np.array([0.0, -0.036, 0.014]) + np.asarray(LOAD_REFERENCE_M) - patch.reference
+    return float(tr[1] + np.cross(tr[3:], gauge)[1])
+
+
+@pytest.mark.slow
+def test_stiff_supports_give_the_rails_own_web_bending(coarse_lab_body):  # noqa: F811
+    """Infinitely stiff pad and shear: the head moves by the rail's own deformation only, as the
+    FE model of the same mesh with the foot underside held computes it."""
+    setup = linear_setup(1e12, 1.0)
+    load = load_resultant(75e3, math.radians(33.0), 0.015, setup.recipe)
+    sol = solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load])
+    out = summarize(sol, setup)
+    # the supports give way by 1e-12 of their stiffness: the seat's rigid motion (its lateral shift
+    # and roll times the 158 mm lever) moves the gauge point by < 2 um
+    rigid_mm = abs(out["rail_foot_lateral_mm"]) + abs(math.radians(out["rail_rotation_deg"])) * 158.0
+    assert rigid_mm < 2e-3
+    ref_mm = _fe_head_displacement(load) * 1e3
+    assert ref_mm > 0.05  # the web bends measurably
+    assert out["rail_head_lateral_mm"] == pytest.approx(ref_mm, abs=rigid_mm + 1e-4)
