@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""Virtual lab test: the study's Tables 14-15 and 22-24 beside this model's values, and wall times
+(docs/benchmarks.md, section "Virtual fastening test").
+
+    python bench/labtest.py                                  # component results from the analyses (cache)
+    python bench/labtest.py --components tests/data/component_results
+    python bench/labtest.py --lateral-model components      # guide plates + pad shear + clamps
+
+Tables 14-15 are computed with the study's lumped lateral fastening stiffness of 70 kN/mm (its
+validation value, section 5.5) unless ``--lateral-model components``; the clamp preloads come from
+the clamp analyses. Tables 22-24: category C, Skl 21, Zw 1000 as the study states them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+
+def _cell(v: float | None, ndig: int = 2) -> str:
+    return "-" if v is None else f"{v:.{ndig}f}"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--components", type=Path, default=None, help="folder of frozen component results")
+    ap.add_argument("--lateral-model", choices=("lumped", "components"), default="lumped")
+    ap.add_argument("--skip-sensitivity", action="store_true")
+    args = ap.parse_args(argv)
+    if args.components is not None:
+        os.environ["MBS_COMPONENT_RESULTS"] = str(args.components.resolve())
+    from cadfem.cli.common import print_table
+    from mbs.analyses.labtest import lab_rail_body, sweep_case
+    from mbs.track.data.study_tables import (
+        CLAMPS,
+        PADS,
+        TABLE14_HEAD_MM,
+        TABLE15_FOOT_MM,
+        TABLE22_PRELOAD,
+        TABLE23_LATERAL_STIFFNESS,
+        TABLE24_PAD_FACTOR,
+    )
+
+    t0 = time.perf_counter()
+    lab_rail_body()
+    t_body = time.perf_counter() - t0
+    lat = {"lateral-stiffness-kN-mm": "70"} if args.lateral_model == "lumped" else {}
+    rows, times, worst = [], [], [0.0, 0.0]
+    for cat in ("C", "D", "E"):
+        for clamp in CLAMPS:
+            row: list[str] = [f"Cat {cat} {clamp}"]
+            for ip, pad in enumerate(PADS):
+                t = time.perf_counter()
+                o = sweep_case({"category": cat, "clamp": clamp, "pad": pad.lower(), **lat})
+                times.append(time.perf_counter() - t)
+                h_ref, f_ref = TABLE14_HEAD_MM[(cat, clamp)][ip], TABLE15_FOOT_MM[(cat, clamp)][ip]
+                if h_ref is not None:
+                    worst[0] = max(worst[0], abs(o["rail_head_lateral_mm"] - h_ref))
+                    worst[1] = max(worst[1], abs(o["rail_foot_lateral_mm"] - f_ref))
+                row += [_cell(h_ref, 1), _cell(o["rail_head_lateral_mm"]), _cell(f_ref), _cell(o["rail_foot_lateral_mm"]),
+                        _cell(o["rail_rotation_deg"])]
+            rows.append(row)
+    head = ["case"] + [f"{p} {q}" for p in PADS for q in ("head study", "head", "foot study", "foot", "rot deg")]
+    print_table(head, rows, title=f"Tables 14 (head) and 15 (foot) [mm], lateral model: {args.lateral_model}")
+    print(f"largest deviation on the given cells: head {worst[0]:.2f} mm, foot {worst[1]:.2f} mm")
+    print(f"rail body (made or read from cache): {t_body:.1f} s; one lab test: median "
+          f"{sorted(times)[len(times) // 2]:.3f} s, total {sum(times):.1f} s for {len(times)} cases")
+    if args.skip_sensitivity:
+        return 0
+    base = {"category": "C", "clamp": "skl21", "pad": "zw1000"}
+    for title, table, key, fixed in (
+            ("Table 22: preload [kN] (70 kN/mm)", TABLE22_PRELOAD, "preload_kN", {"lateral-stiffness-kN-mm": "70"}),
+            ("Table 23: lateral stiffness [kN/mm] (18 kN)", TABLE23_LATERAL_STIFFNESS, "lateral_stiffness_kN_mm",
+             {"preload-kN": "18"}),
+            ("Table 24: pad factor (18 kN, 70 kN/mm)", TABLE24_PAD_FACTOR, "pad_factor",
+             {"preload-kN": "18", "lateral-stiffness-kN-mm": "70"})):
+        opt = {"preload_kN": "preload-kN", "lateral_stiffness_kN_mm": "lateral-stiffness-kN-mm",
+               "pad_factor": "pad-factor"}[key]
+        rows = []
+        for v, h_ref, r_ref in zip(table[key], table["head_mm"], table["rotation_deg"]):
+            o = sweep_case({**base, **fixed, opt: f"{v:g}"})
+            rows.append([f"{v:g}", f"{h_ref:.2f}", f"{o['rail_head_lateral_mm']:.2f}", f"{r_ref:.2f}",
+                         f"{o['rail_rotation_deg']:.2f}"])
+        print_table([key, "head study", "head", "rot study deg", "rot deg"], rows, title=title)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
