@@ -11,6 +11,7 @@ about 4x more than the study reports (the strict xfail tests below record it).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pytest
@@ -90,7 +91,7 @@ def test_table22_preload_trend(case):
     out = _rows(case, "preload_kN", "preload_kN", LUMPED, TABLE22_PRELOAD)
     head = [o["rail_head_lateral_mm"] for o in out]
     rot = [o["rail_rotation_deg"] for o in out]
-    assert all(b < a for a, b in zip(head, head[1:])) and all(b < a for a, b in zip(rot, rot[1:]))
+    assert all(b < a for a, b in itertools.pairwise(head)) and all(b < a for a, b in itertools.pairwise(rot))
     # the relative effect of tripling the preload on the roll, study 0.70 / 0.52 = 1.35
     assert rot[0] / rot[-1] == pytest.approx(TABLE22_PRELOAD["rotation_deg"][0] / TABLE22_PRELOAD["rotation_deg"][-1],
                                              rel=0.12)

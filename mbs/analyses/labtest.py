@@ -56,12 +56,17 @@ def rail_body_args(recipe: Path = RAIL_RECIPE, extra: tuple[str, ...] = ()) -> l
     return ["reduce", "rail", "--recipe", str(recipe), "--modes", "0", "--no-residual-vectors", "--no-checks", *extra]
 
 
-def lab_rail_body(cache_dir: Path | None = None, recipe: Path = RAIL_RECIPE, extra: tuple[str, ...] = ()) -> Path:
-    """The lab-test rail body file, made once into the body cache (``$MBS_BODY_CACHE``); the
+def rail_body(recipe: Path, cache_dir: Path | None = None, extra: tuple[str, ...] = ()) -> Path:
+    """A rail body file of a track recipe, made once into the body cache (``$MBS_BODY_CACHE``); the
     cache name hashes the arguments and the recipe's content."""
     args = rail_body_args(recipe, extra)
     h = hashlib.sha256(Path(recipe).read_bytes()).hexdigest()[:8]
-    return resolve_body_file(f"rail_labtest_{h}.fbody.h5", args, Path.cwd(), cache_dir, "lab-test rail body")
+    return resolve_body_file(f"{Path(recipe).stem}_{h}.fbody.h5", args, Path.cwd(), cache_dir, f"rail body {recipe}")
+
+
+def lab_rail_body(cache_dir: Path | None = None, recipe: Path = RAIL_RECIPE, extra: tuple[str, ...] = ()) -> Path:
+    """The lab-test rail body file (made once into the body cache)."""
+    return rail_body(recipe, cache_dir, extra)
 
 
 @dataclass(frozen=True)
@@ -93,42 +98,54 @@ def _pad_name(name: str) -> str:
     raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(p.lower() for p in PAD_NAMES)}")
 
 
-def make_setup(inp: LabTestInput, recipe: FasteningRecipe | None = None, *, results_dir: Path | None = None,
-               cache_dir: Path | None = None) -> FasteningSetup:
-    """Validate the input and collect the fastening figures (clamp / guide-plate analyses)."""
+def fastening_setup(clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
+                    preload_N: float | None = None, pad_factor: float = 1.0, recipe: FasteningRecipe | None = None,
+                    results_dir: Path | None = None, cache_dir: Path | None = None) -> FasteningSetup:
+    """Validate a fastening configuration and collect its figures (clamp / guide-plate analyses).
+
+    preload_N : rail-seat preload of both clamps (None: the clamp analysis); refused above what two
+        clamps can give. lateral_stiffness_N_per_m : the lumped lateral stiffness or None.
+    """
     rec = recipe if recipe is not None else load_fastening_recipe()
-    if inp.category not in CATEGORIES:
-        raise InputError(f"unknown category {inp.category!r}; valid categories: {', '.join(CATEGORIES)}")
-    clamp = inp.clamp.lower().replace(" ", "")
-    if clamp not in rec.clamp_names:
-        raise InputError(f"unknown clamp {inp.clamp!r}; valid clamps: {', '.join(rec.clamp_names)}")
-    pad = rail_pad(_pad_name(inp.pad))
+    name = clamp.lower().replace(" ", "")
+    if name not in rec.clamp_names:
+        raise InputError(f"unknown clamp {clamp!r}; valid clamps: {', '.join(rec.clamp_names)}")
+    rp = rail_pad(_pad_name(pad))
     lo, hi = PAD_FACTOR_RANGE
-    if not (math.isfinite(inp.pad_factor) and lo <= inp.pad_factor <= hi):
-        raise InputError(f"pad-factor = {inp.pad_factor!r} is outside its range {lo:g}..{hi:g}")
-    if inp.load_column not in LOAD_COLUMNS:
-        raise InputError(f"load column {inp.load_column!r}; valid: {', '.join(LOAD_COLUMNS)}")
-    k_lat = inp.lateral_stiffness_N_per_m
+    if not (math.isfinite(pad_factor) and lo <= pad_factor <= hi):
+        raise InputError(f"pad-factor = {pad_factor!r} is outside its range {lo:g}..{hi:g}")
+    k_lat = lateral_stiffness_N_per_m
     if k_lat is not None:
         lo, hi = rec.number("lumped_lateral", "min_N_per_m"), rec.number("lumped_lateral", "max_N_per_m")
         if not (math.isfinite(k_lat) and lo <= k_lat <= hi):
             raise InputError(f"lateral-stiffness-kN-mm = {k_lat / 1e6:g} is outside its physical range "
                              f"{lo / 1e6:g}..{hi / 1e6:g} kN/mm")
-    figs = clamp_figures(rec, clamp, results_dir=results_dir, cache_dir=cache_dir,
-                         need_stiffness=k_lat is None)
-    n_cl = int(rec.number("clamps", "per_rail_seat"))
-    preload = figs.preload_N if inp.preload_N is None else 0.5 * float(inp.preload_N)
-    if inp.preload_N is not None:
-        P = float(inp.preload_N)
+    figs = clamp_figures(rec, name, results_dir=results_dir, cache_dir=cache_dir, need_stiffness=k_lat is None)
+    per_clamp = figs.preload_N
+    if preload_N is not None:
+        P = float(preload_N)
         P_max = 2.0 * figs.max_force_N
         if not (math.isfinite(P) and 0.0 < P <= P_max):
-            raise InputError(f"preload-kN = {P / 1e3:g} is outside what two {clamp} clamps can give: 0..{P_max / 1e3:.1f} kN "
+            raise InputError(f"preload-kN = {P / 1e3:g} is outside what two {name} clamps can give: 0..{P_max / 1e3:.1f} kN "
                              f"(each clamp's force curve up to its middle bend touching the rail foot, "
                              f"{figs.max_deflection_m * 1e3:.1f} mm)")
-    if n_cl == 0:
-        preload = 0.0
+        per_clamp = 0.5 * P
+    if int(rec.number("clamps", "per_rail_seat")) == 0:
+        per_clamp = 0.0
     k_gp = guide_plate_stiffness(rec, results_dir=results_dir, cache_dir=cache_dir)[0] if k_lat is None else 0.0
-    return FasteningSetup(pad, float(inp.pad_factor), figs, preload, k_lat, k_gp, rec)
+    return FasteningSetup(rp, float(pad_factor), figs, per_clamp, k_lat, k_gp, rec)
+
+
+def make_setup(inp: LabTestInput, recipe: FasteningRecipe | None = None, *, results_dir: Path | None = None,
+               cache_dir: Path | None = None) -> FasteningSetup:
+    """Validate a lab-test input and collect the fastening figures."""
+    if inp.category not in CATEGORIES:
+        raise InputError(f"unknown category {inp.category!r}; valid categories: {', '.join(CATEGORIES)}")
+    if inp.load_column not in LOAD_COLUMNS:
+        raise InputError(f"load column {inp.load_column!r}; valid: {', '.join(LOAD_COLUMNS)}")
+    return fastening_setup(inp.clamp, inp.pad, lateral_stiffness_N_per_m=inp.lateral_stiffness_N_per_m,
+                           preload_N=inp.preload_N, pad_factor=inp.pad_factor, recipe=recipe,
+                           results_dir=results_dir, cache_dir=cache_dir)
 
 
 def load_case(category: str, column: str, setup: FasteningSetup) -> tuple[float, float, float]:
