@@ -196,3 +196,30 @@ def test_categorical_first_parameter_and_plain_progress(tmp_path: Path) -> None:
     files = write_sweep(tmp_path, res)
     assert [f.name for f in files] == ["sweep.csv", "sweep.json", "sweep.png"]
     assert files[2].read_bytes()[:4] == b"\x89PNG"
+
+
+def _timed(params: dict[str, str]) -> dict[str, float]:
+    """A case that reports when it ran (wall-clock start and end [s])."""
+    import time
+
+    start = time.time()
+    time.sleep(float(params["sleep"]))
+    return {"start": start, "end": time.time()}
+
+
+@pytest.mark.parametrize("warm_up", [False, True])
+def test_warm_up_runs_the_first_case_alone(warm_up: bool) -> None:
+    params = {"k": ["0", "1", "2"]}
+    grid = case_grid(params, {"sleep": "0.4"})
+    ex = LocalExecutor(2)
+    try:
+        res = run_sweep("timed", "test_sweep_run:_timed", params, {"sleep": "0.4"}, grid, ex, warm_up=warm_up)
+    finally:
+        ex.close()
+    assert res.n_failed == 0
+    first_end = res.cases[0].outputs["end"]
+    others_start = [c.outputs["start"] for c in res.cases[1:]]
+    if warm_up:
+        assert all(s >= first_end for s in others_start)
+    else:
+        assert min(others_start) < first_end  # case 1 runs beside case 0 on the second worker

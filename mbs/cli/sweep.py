@@ -37,6 +37,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="local worker processes (default: min(cores, cases)); ignored with --scheduler")
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                         help="run the cases on this Dask distributed scheduler (extra 'cluster')")
+    parser.add_argument("--warm-up", action="store_true",
+                        help="run the first case alone before the others (builds shared caches once)")
     parser.add_argument("--no-progress", action="store_true", help="no progress display on stderr")
     add_out_arg(parser)
 
@@ -57,7 +59,8 @@ def handler(args: argparse.Namespace) -> int:
     executor = make_executor(scheduler=args.scheduler, workers=args.workers, n_cases=len(grid))
     progress = None if args.no_progress else Progress(len(grid))
     try:
-        res = run_sweep(args.case, target, params, fixed, grid, executor, on_done=progress)
+        res = run_sweep(args.case, target, params, fixed, grid, executor, on_done=progress,
+                        warm_up=args.warm_up)
     finally:
         if progress is not None:
             progress.close()

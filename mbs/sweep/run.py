@@ -89,15 +89,33 @@ def run_case(target: str, index: int, params: dict[str, str]) -> dict[str, Any]:
 
 def run_sweep(case: str, target: str, params: dict[str, list[str]], fixed: dict[str, str],
               grid: Sequence[dict[str, str]], executor: Executor, *,
-              on_done: Callable[[CaseResult, int, int], None] | None = None) -> SweepResult:
+              on_done: Callable[[CaseResult, int, int], None] | None = None,
+              warm_up: bool = False) -> SweepResult:
     """Submit every case of ``grid`` to ``executor`` and collect them as they complete.
 
     ``on_done(result, n_done, n_total)`` is called after each case (progress display).
+    ``warm_up``: run case 0 alone first, then the others (so that a cache every case needs,
+    such as the lab test's clamp analyses, is built once instead of by every worker at once).
     Returns the records sorted by grid index. The executor is not closed here.
     """
     t0 = time.perf_counter()
-    futures = {executor.submit(run_case, target, i, dict(p)): i for i, p in enumerate(grid)}
     done: dict[int, CaseResult] = {}
+    batches = [range(1), range(1, len(grid))] if warm_up and len(grid) > 1 else [range(len(grid))]
+    for batch in batches:
+        futures = {executor.submit(run_case, target, i, dict(grid[i])): i for i in batch}
+        _collect(executor, futures, grid, done, on_done)
+    records = [done[i] for i in range(len(grid))]
+    names: list[str] = []
+    for r in records:
+        names.extend(k for k in r.outputs if k not in names)
+    return SweepResult(case=case, target=target, params={k: list(v) for k, v in params.items()},
+                       fixed=dict(fixed), cases=records, workers=executor.workers,
+                       scheduler=executor.scheduler, wall_s=time.perf_counter() - t0, output_names=names)
+
+
+def _collect(executor: Executor, futures: dict[Any, int], grid: Sequence[dict[str, str]],
+             done: dict[int, CaseResult], on_done: Callable[[CaseResult, int, int], None] | None) -> None:
+    """Gather ``futures`` (future -> grid index) into ``done`` as they complete."""
     for future in executor.as_completed(list(futures)):
         i = futures[future]
         try:
@@ -110,10 +128,3 @@ def run_sweep(case: str, target: str, params: dict[str, list[str]], fixed: dict[
         done[i] = res
         if on_done is not None:
             on_done(res, len(done), len(grid))
-    records = [done[i] for i in range(len(grid))]
-    names: list[str] = []
-    for r in records:
-        names.extend(k for k in r.outputs if k not in names)
-    return SweepResult(case=case, target=target, params={k: list(v) for k, v in params.items()},
-                       fixed=dict(fixed), cases=records, workers=executor.workers,
-                       scheduler=executor.scheduler, wall_s=time.perf_counter() - t0, output_names=names)
