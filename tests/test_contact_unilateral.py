@@ -217,3 +217,32 @@ def test_friction_state_is_refused_when_malformed() -> None:
         c.forces(mesh.nodes, np.zeros(3 * mesh.n_nodes), 0.0, np.zeros(3))
     with pytest.raises(InputError, match="friction must be a coefficient"):
         plane(bottom, friction=-0.1)
+
+
+def test_bonded_springs_act_in_series_and_both_ways() -> None:
+    """A block on bilateral foundation springs (NodeSprings, nu = 0), the springs of the bottom
+    nodes in proportion to their share of the bottom face (hex8 2 x 2: corners 1/16, edges 1/8,
+    centre 1/4 of k_total), so that the bottom stays plane: pressing the top by delta gives
+    exactly the series force delta / (H / (E A) + 1 / k_total), and pulling it gives the
+    opposite force (the bond holds in tension, unlike the unilateral contact)."""
+    from cadfem.fe.contact import NodeSprings
+
+    mesh, bottom, top = block()
+    X = mesh.nodes
+    shares = np.array([(1 + (0 < x < W)) * (1 + (0 < y < W)) for x, y in np.round(X[bottom, :2], 12)]) / 16.0
+    assert shares.sum() == pytest.approx(1.0)
+    k_total = MAT.E * A / H  # as stiff as the block: the series force is half the rigid one
+    springs = NodeSprings(bottom, [0.0, 0.0, 1.0], k_total * shares, 0.5 * k_total * shares)
+    model = LinearElasticModel(mesh, MAT)
+    delta = 1e-5
+    exact = delta / (H / (MAT.E * A) + 1.0 / k_total)
+    for sign in (-1.0, 1.0):  # press, pull
+        res = solve_static_nonlinear(model, prescribed_dofs=node_dofs(top),
+                                     prescribed_values=np.tile([0.0, 0.0, sign * delta], top.size),
+                                     contacts=[springs], options=NewtonOptions(initial_step=1.0))
+        N = springs.normal_forces(res.final.contact_forces[0]).sum()
+        assert N == pytest.approx(-sign * exact, rel=1e-9)
+        uz = res.final.u.reshape(-1, 3)[bottom, 2]
+        assert np.allclose(uz, sign * delta * 0.5, rtol=1e-9)  # the bottom stays plane
+    with pytest.raises(InputError, match="normal_stiffness must be"):
+        NodeSprings(bottom, [0.0, 0.0, 1.0], np.ones(3), 1.0)

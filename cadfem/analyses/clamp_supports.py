@@ -1,25 +1,34 @@
 """Boundary conditions of an installed tension clamp (the ``[supports]`` table of a clamp recipe).
 
-Default (``seat = "elastic"``, ``load = "washer"``), following the study's model (section 5.2,
+Default (``seat = "bonded"``, ``load = "washer"``), following the study's model (section 5.2,
 Tables 7 and 8) as far as the clamp alone allows:
 
 - rail foot: the toes (node set ``toes``) bear on the 1:14 foot plane through unilateral
   contact (penalty ``penalty_factor * E * layer`` per node, augmented Lagrange to
-  ``contact_tolerance_m``) with Coulomb friction ``toe_friction`` (Table 8: 0.1). The foot
-  is a rigid plane that sinks into its rail pad (``rail_pad``, the tabulated characteristic of
-  cadfem.data.rail_pads) under the vertical force of the ``clamps_per_rail_seat`` clamps of a
-  rail seat (both clamps load the same pad); ``rail_pad = "none"``: a rigid foot;
-- guide-plate seats: the bottom generatrix of each loop (``seat_1``, ``seat_2``) rests on an
-  elastic foundation of the guide-plate plastic (``seat_E_Pa``, ``seat_nu``): unilateral in
-  the normal direction, tied tangentially while in contact (the study's "bonded" clamp /
-  guide plate contact, but free to lift and to roll about its line of contact); the stiffness
-  per unit length comes from the FE computation of :mod:`cadfem.analyses.clamp_seat`
-  (a layer of ``seat_thickness_m`` under a strip of ``seat_contact_width_m``), times each
-  node's tributary length;
+  ``contact_tolerance_m``) with Coulomb friction ``toe_friction`` (Table 8: 0.1; elastic stick
+  of FRICTION_STIFFNESS_RATIO x the penalty per node). The foot is a rigid plane that sinks
+  into its rail pad (``rail_pad``, the tabulated characteristic of cadfem.data.rail_pads) under
+  the vertical force of the ``clamps_per_rail_seat`` clamps of a rail seat (both clamps load
+  the same pad); ``rail_pad = "none"``: a rigid foot;
+- guide-plate seats, ``"bonded"``: each loop lies in a groove moulded to it; the nodes of its
+  bottom line (``seat_1``, ``seat_2``) that lie within ``seat_bond_gap_m`` of the seat plane
+  as made are bonded to the plastic (Table 8: clamp / guide plate "bonded") by bilateral
+  springs (cadfem.fe.contact.NodeSprings): per unit length of wire the stiffness of the
+  guide-plate plastic (``seat_E_Pa``, ``seat_nu``) computed by the FE model of
+  :mod:`cadfem.analyses.clamp_seat` (a layer of ``seat_thickness_m`` under a strip of
+  ``seat_contact_width_m``: normal, and the mean of across and along for both tangential
+  directions), times each node's tributary length. The loop can roll and twist in its groove
+  against the plastic's elasticity; the total spring is mesh-independent (it is k' times the
+  bonded length);
+- ``"elastic"``: the same foundation, but unilateral in the normal direction and tied
+  tangentially only while in contact, under the whole bottom line. With the reconstructed
+  Skl 14 the loop then touches its seat at a single node and the seat's stiffness is k' times
+  that node's tributary length: mesh-dependent (kept for comparison);
 - washer: the sleeper screw's washer, a rigid horizontal plane over the middle bend, moves
   down by the installation deflection and presses the middle bend through unilateral
   frictionless contact on the washer patch (node set ``washer``); the middle bend is free to
-  tilt and its contact patch forms by itself.
+  tilt and its contact patch forms by itself (with the reconstructed centre-line the U's top
+  is a single apex: one node carries the washer).
 
 Variants (for comparison with the first implementation): ``seat = "rigid"`` (a rigid seat plane
 under the loops, the loop nodes next to it held horizontally: ``loop_pins``) and
@@ -39,10 +48,10 @@ import numpy as np
 from cadfem.components.clamp import ClampModel
 from cadfem.errors import InputError
 from cadfem.fe.constraints import node_dofs
-from cadfem.fe.contact import ObstacleSupport, PlaneContact, penalty_stiffness
+from cadfem.fe.contact import NodeSprings, ObstacleSupport, PlaneContact, penalty_stiffness
 from cadfem.fe.material import IsotropicMaterial
 
-SEATS = ("elastic", "rigid")
+SEATS = ("bonded", "elastic", "rigid")
 #: tangential stick stiffness of the toe friction per node, as a fraction of the normal penalty
 #: (2-4e8 N/m per node for the 4-8 mm layers: the order of Mindlin's tangential stiffness
 #: 8 G a / (2 - nu) of a ~1 mm steel-on-steel contact; a penalty-stiff stick would leave a
@@ -58,9 +67,13 @@ class SupportSpec:
     toe_friction : Coulomb coefficient toes / rail foot (0: frictionless)
     rail_pad : rail pad under the foot (cadfem.data.rail_pads name) or None (rigid foot)
     clamps_per_rail_seat : clamps pressing the same pad (2)
-    seat : ``"elastic"`` (plastic foundation) or ``"rigid"`` (rigid plane + pinned loop nodes)
+    seat : ``"bonded"`` (the loop bonded into its groove: bilateral foundation springs),
+        ``"elastic"`` (unilateral foundation under the loop's bottom line) or ``"rigid"`` (rigid
+        plane + pinned loop nodes)
     seat_E, seat_nu : guide-plate plastic; seat_thickness, seat_contact_width : its layer and
         the wire's footprint (cadfem.analyses.clamp_seat)
+    seat_bond_gap : the groove holds the loop's bottom line where it lies within this height
+        of the seat plane as made [m] (``"bonded"``)
     load : ``"washer"`` (rigid washer through contact) or ``"point"`` (apex node prescribed)
     penalty_factor : contact penalty per node = factor * E * layer; contact_tolerance [m]
     """
@@ -68,11 +81,12 @@ class SupportSpec:
     toe_friction: float = 0.1
     rail_pad: str | None = "Zw700"
     clamps_per_rail_seat: int = 2
-    seat: str = "elastic"
+    seat: str = "bonded"
     seat_E: float = 12.0e9
     seat_nu: float = 0.4
     seat_thickness: float = 0.018
     seat_contact_width: float = 0.0065
+    seat_bond_gap: float = 0.001
     load: str = "washer"
     penalty_factor: float = 50.0
     contact_tolerance: float = 1e-6
@@ -82,7 +96,8 @@ class SupportSpec:
             raise InputError(f"supports: seat must be one of {', '.join(SEATS)}, got {self.seat!r}")
         if self.load not in LOADS:
             raise InputError(f"supports: load must be one of {', '.join(LOADS)}, got {self.load!r}")
-        for name in ("seat_E", "seat_thickness", "seat_contact_width", "penalty_factor", "contact_tolerance"):
+        for name in ("seat_E", "seat_thickness", "seat_contact_width", "seat_bond_gap", "penalty_factor",
+                     "contact_tolerance"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise InputError(f"supports: {name} must be a positive number, got {v!r}")
@@ -101,7 +116,7 @@ class SupportSpec:
 _KEYS = {
     "toe_friction": "toe_friction", "rail_pad": "rail_pad", "clamps_per_rail_seat": "clamps_per_rail_seat",
     "seat": "seat", "seat_E": "seat_E_Pa", "seat_nu": "seat_nu", "seat_thickness": "seat_thickness_m",
-    "seat_contact_width": "seat_contact_width_m", "load": "load",
+    "seat_contact_width": "seat_contact_width_m", "seat_bond_gap": "seat_bond_gap_m", "load": "load",
 }
 
 
@@ -143,6 +158,24 @@ def seat_of(spec: SupportSpec):
     """The seat's SeatStiffness (FE computation, cached per material and layer)."""
     return _seat_stiffness(float(spec.seat_E), float(spec.seat_nu), float(spec.seat_thickness),
                            float(spec.seat_contact_width))
+
+
+def _wire_bottom_gaps(cm: ClampModel):
+    """s (k,) [m] -> (k,) height [m] of the exact wire's bottom above the guide-plate seat plane,
+    from the centre-line (not from the mesh's polygonal section): the lowest point of a round
+    wire of radius r with unit tangent t lies r sqrt(1 - (t . n)^2) from its centre along -n,
+    n the seat normal; the seat plane touches the lowest of the loops' bottom points (its
+    height on the wire's whole loop region, sampled finely)."""
+    line, r, n = cm.clamp.centerline, cm.clamp.radius, np.asarray(cm.seat_normal, dtype=float)
+
+    def bottom(s: np.ndarray) -> np.ndarray:
+        p, t = line.evaluate(np.asarray(s, dtype=float))
+        return p @ n - r * np.sqrt(np.clip(1.0 - (t @ n) ** 2, 0.0, 1.0))
+
+    cand = np.concatenate([cm.swept.s[cm.mesh.node_sets[k]] for k in ("seat_1", "seat_2")])
+    fine = np.linspace(cand.min(), cand.max(), 4001)
+    ref = float(bottom(fine).min())
+    return lambda s: bottom(s) - ref
 
 
 @dataclass(frozen=True)
@@ -209,7 +242,24 @@ def clamp_supports(cm: ClampModel, *, spec: SupportSpec | None = None, deflectio
     toe_masks = (np.isin(toes, ns["toe_1"]), np.isin(toes, ns["toe_2"]))
     pd, pv = [np.empty(0, dtype=np.int64)], [np.empty(0)]
     seat_k = None
-    if spec.seat == "elastic":
+    if spec.seat == "bonded":
+        seat_k = seat_of(spec)
+        nodes, weights, masks = [], [], []
+        gap_of = _wire_bottom_gaps(cm)
+        for name in ("seat_1", "seat_2"):
+            cand = ns[name]
+            held = gap_of(cm.swept.s[cand]) <= spec.seat_bond_gap
+            if not held.any():
+                raise InputError(f"{cm.recipe.name}: no node of {name} lies within seat_bond_gap_m = "
+                                 f"{spec.seat_bond_gap:g} m of the guide-plate seat")
+            nodes.append(cand[held])
+            weights.append(cm.seat_weights[name][held])
+        seat_nodes = np.concatenate(nodes)
+        w = np.concatenate(weights)
+        seat = NodeSprings(seat_nodes, cm.seat_normal, seat_k.normal * w,
+                           0.5 * (seat_k.across + seat_k.along) * w, name="guide-plate groove / loops (bonded)")
+        seat_masks = (np.isin(seat_nodes, nodes[0]), np.isin(seat_nodes, nodes[1]))
+    elif spec.seat == "elastic":
         seat_nodes = np.concatenate([ns["seat_1"], ns["seat_2"]])
         w = np.concatenate([cm.seat_weights["seat_1"], cm.seat_weights["seat_2"]])
         seat_k = seat_of(spec)

@@ -22,6 +22,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="rail-foot motion: lateral (y, default) or longitudinal (x)")
     parser.add_argument("--displacements-mm", default="0.1,0.5,1.0", metavar="LIST",
                         help="rail-foot displacements in mm, each applied as +d and -d (default 0.1,0.5,1.0)")
+    parser.add_argument("--toes", choices=("stuck", "friction"), default="stuck",
+                        help="toes tied to the foot (default, the tests' linear range) or on Coulomb "
+                             "friction (the recipe's toe_friction, study Table 8: 0.1)")
 
 
 def _displacements(text: str) -> list[float]:
@@ -57,6 +60,12 @@ def stiffness_summary(st: Any) -> dict[str, Any]:
         "mesh": {"n_dof": 3 * cm.mesh.n_nodes, "n_elements": cm.mesh.n_elements,
                  "element_type": cm.mesh.element_type},
         "wall_s": {"preload": st.preload.wall_s, "stiffness": st.wall_s},
+        "toes": st.toes,
+        "foot": st.foot,
+        # per point, the largest ratio over the toes of the tangential toe force to mu N: a
+        # stuck toe above 1 would slide with the recipe's friction coefficient
+        "toe_friction_use": {"plus_d": [float(v) for v in st.friction_use_pos],
+                             "minus_d": [float(v) for v in st.friction_use_neg]},
     }
     study: dict[str, Any] = {}
     if cm.recipe.name in TENSION_CLAMP_STIFFNESS:
@@ -88,7 +97,7 @@ def handler(args: argparse.Namespace) -> int:
     cm, d = clamp_from_args(args)
     kin = "linear" if args.linear else "nonlinear"
     pre = preload_analysis(cm, d, kinematics=kin)
-    st = clamp_stiffness(pre, args.direction, disp)
+    st = clamp_stiffness(pre, args.direction, disp, toes=args.toes)
     summary = stiffness_summary(st)
     path = write_json(Path(args.out) / f"{cm.recipe.name}.stiffness.json", summary)
     rows = [(f"{p['displacement_mm']:.3f}", f"{p['clamp_force_N'] / 1e3:.3f}",

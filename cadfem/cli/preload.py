@@ -65,19 +65,31 @@ def clamp_from_args(args: argparse.Namespace) -> tuple[Any, float]:
 
 
 def _singular_mask(res: Any) -> Any:
-    """Nodes within one wire diameter (arc length) of a point load: the active contact nodes
-    and the loaded apex node, where the nodal stress of a point contact is mesh-dependent."""
+    """Nodes within one wire diameter (arc length) of a concentrated load: the toe nodes bearing
+    on the rail foot, the middle-bend nodes pressed by the washer (or the loaded apex node), where
+    the nodal stress of a point contact is mesh-dependent. The elastic guide-plate seat is a
+    distributed foundation, not a point load: only the two ends of each bonded groove, where
+    the support stiffness jumps from k' to zero, are excluded (the full maximum is reported
+    beside)."""
     import numpy as np
 
-    from cadfem.analyses.preload import clamp_supports
+    from cadfem.analyses.clamp_supports import clamp_supports
 
     cm = res.clamp
     s = cm.swept.s
-    sup = clamp_supports(cm)
+    sup = clamp_supports(cm, spec=res.spec, deflection=res.deflection)
     points = [cm.mesh.node_sets["middle_bend"]]
-    for c, m in zip(sup.contacts, res.multipliers):
-        f, _ = c.forces(cm.mesh.nodes, res.u, 0.0, m)
+    for i in (sup.foot, sup.washer):
+        if i is None:
+            continue
+        c = sup.contacts[i]
+        f, _ = c.forces(cm.mesh.nodes, res.u, 1.0, res.multipliers[i])
         points.append(c.nodes[c.normal_forces(f) > 0.0])
+    if sup.spec.seat == "bonded":  # the ends of the bonded groove: a jump of the support
+        seat = sup.contacts[sup.seat]
+        for m in sup.seat_masks:
+            ends = seat.nodes[m]
+            points.append(ends[[int(np.argmin(s[ends])), int(np.argmax(s[ends]))]])
     sing = s[np.concatenate(points)]
     return (np.abs(s[:, None] - sing[None, :]) < cm.clamp.wire_diameter).any(axis=1)
 
@@ -117,7 +129,8 @@ def preload_summary(res: Any, linear: Any | None = None) -> dict[str, Any]:
         "max_von_mises_location": {
             "xyz_m": cm.mesh.nodes[i], "part": cm.clamp.part_of([cm.swept.s[i]])[0],
             "s_m": float(cm.swept.s[i]),
-            "excludes": "nodes within one wire diameter of a point contact or of the loaded apex node",
+            "excludes": "nodes within one wire diameter (arc length) of the toe contacts, the washer "
+                        "contact and the ends of the bonded guide-plate grooves",
         },
         "max_von_mises_all_nodes_Pa": float(vm[j]),
         "max_von_mises_all_nodes_part": cm.clamp.part_of([cm.swept.s[j]])[0],

@@ -1,5 +1,6 @@
 """Unilateral node-to-plane contact against a rigid, moving obstacle (penalty or augmented
-Lagrange), with tangential ties, Coulomb friction and a compliant obstacle support.
+Lagrange), with tangential ties, Coulomb friction and a compliant obstacle support; bonded
+node springs to a rigid base.
 
 For a candidate node at current position ``x = X + u`` and an obstacle plane through
 ``p = point + lambda * motion + w * e`` with unit normal ``n`` (pointing out of the obstacle,
@@ -38,6 +39,10 @@ A compliant support (:class:`ObstacleSupport`) lets the whole obstacle give way 
 rail pad, pressed by the two clamps of a rail seat: share 2). ``w`` is updated in
 :meth:`PlaneContact.augment` too: a fixed-point iteration, which converges fast when the
 support is much stiffer than the body (the pad against the clamp: ~1:50).
+
+:class:`NodeSprings` is the bonded counterpart: bilateral linear springs from nodes to anchored
+points of a rigid base (an elastic foundation glued to the body), with the same solver
+interface and a state that never changes.
 
 The per-contact *state* the solver carries (``multipliers``) is one float array:
 ``[m (k), (anchor relative to the obstacle (3), N*) per node (4 k) if friction > 0, w (1) if
@@ -439,3 +444,115 @@ def penalty_stiffness(E: float, element_size: float, factor: float = 50.0) -> fl
     if not (E > 0 and element_size > 0 and factor > 0):
         raise InputError("penalty_stiffness needs positive E, element size and factor")
     return float(factor * E * element_size)
+
+
+@dataclass(frozen=True)
+class NodeSprings:
+    """Bilateral linear springs tying nodes to material points of a rigid base: an elastic
+    foundation bonded to the body (e.g. a clamp loop moulded into the groove of a plastic
+    seat, study Table 8: clamp / guide plate "bonded").
+
+    The force of the base on node i at current position x_i is
+
+        f_i = -(kn_i n n^T + kt_i (I - n n^T)) (x_i - a_i - lambda * motion)
+
+    with a_i its anchor (default: the node's reference position, the base fitted to the body
+    as made): pushing and pulling alike, no release, no sliding. It offers the solver the
+    interface of :class:`PlaneContact` (a state of k zeros that never changes), so it sits in
+    the ``contacts`` list.
+
+    nodes : (k,) node indices; normal : (3,) base normal (normalized here)
+    normal_stiffness, tangential_stiffness : per node [N/m], scalar or (k,)
+    anchors : (k, 3) anchor points [m] at lambda = 0, default the nodes' reference positions
+    motion : (3,) base translation at lambda = 1 [m]; name : label for reports
+    """
+
+    nodes: np.ndarray
+    normal: np.ndarray
+    normal_stiffness: float | np.ndarray
+    tangential_stiffness: float | np.ndarray
+    anchors: np.ndarray | None = None
+    motion: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    name: str = "springs"
+
+    def __post_init__(self) -> None:
+        nodes = np.asarray(self.nodes, dtype=np.int64).ravel()
+        if nodes.size == 0:
+            raise InputError(f"{self.name}: no spring nodes")
+        if np.unique(nodes).size != nodes.size:
+            raise InputError(f"{self.name}: a spring node is listed twice")
+        n = _vec3(self.normal, f"{self.name}: normal")
+        if np.linalg.norm(n) < 1e-12:
+            raise InputError(f"{self.name}: normal must not be zero")
+        object.__setattr__(self, "nodes", nodes)
+        object.__setattr__(self, "normal", n / np.linalg.norm(n))
+        object.__setattr__(self, "motion", _vec3(self.motion, f"{self.name}: motion"))
+        object.__setattr__(self, "normal_stiffness",
+                           _per_node(self.normal_stiffness, nodes.size, f"{self.name}: normal_stiffness"))
+        object.__setattr__(self, "tangential_stiffness",
+                           _per_node(self.tangential_stiffness, nodes.size, f"{self.name}: tangential_stiffness"))
+        if self.anchors is not None:
+            a = np.asarray(self.anchors, dtype=np.float64)
+            if a.shape != (nodes.size, 3) or not np.all(np.isfinite(a)):
+                raise InputError(f"{self.name}: anchors must be finite with shape ({nodes.size}, 3)")
+            object.__setattr__(self, "anchors", a)
+
+    @property
+    def n_nodes(self) -> int:
+        return int(self.nodes.size)
+
+    @property
+    def penalty(self) -> np.ndarray:
+        """The normal stiffness per node [N/m] (the solver's round-off estimate reads it)."""
+        return np.broadcast_to(self.normal_stiffness, (self.n_nodes,))
+
+    @property
+    def point(self) -> np.ndarray:
+        return np.zeros(3)
+
+    @property
+    def state_size(self) -> int:
+        return self.n_nodes
+
+    def initial_multipliers(self) -> np.ndarray:
+        return np.zeros(self.n_nodes)
+
+    def _tensors(self) -> np.ndarray:
+        n = self.normal
+        nn = np.outer(n, n)
+        kn = np.broadcast_to(self.normal_stiffness, (self.n_nodes,))
+        kt = np.broadcast_to(self.tangential_stiffness, (self.n_nodes,))
+        return kn[:, None, None] * nn + kt[:, None, None] * (np.eye(3) - nn)
+
+    def positions(self, X: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """(k, 3) current positions of the nodes [m]."""
+        return X[self.nodes] + np.asarray(u).reshape(-1, 3)[self.nodes]
+
+    def forces(self, X: np.ndarray, u: np.ndarray, lam: float, multipliers=None,
+               keep: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Base forces on the nodes (k, 3) [N] and their tangent blocks (k, 3, 3) [N/m]
+        (``multipliers`` and ``keep`` are accepted for the contact interface and ignored)."""
+        a = (X[self.nodes] if self.anchors is None else self.anchors) + lam * self.motion
+        K = self._tensors()
+        f = -np.einsum("kij,kj->ki", K, self.positions(X, u) - a)
+        return f, K
+
+    def augment(self, X, u, lam, multipliers) -> tuple[np.ndarray, bool]:
+        return np.asarray(multipliers, dtype=np.float64).copy(), True
+
+    def commit(self, X, u, lam, multipliers) -> np.ndarray:
+        return np.asarray(multipliers, dtype=np.float64).copy()
+
+    def prepare(self, X, u, lam, multipliers) -> np.ndarray:
+        return np.asarray(multipliers, dtype=np.float64).copy()
+
+    def in_contact(self, X, u, lam, multipliers) -> np.ndarray:
+        """No active set to freeze: (k,) False."""
+        return np.zeros(self.n_nodes, dtype=bool)
+
+    def support_deflection(self, state) -> float:
+        return 0.0
+
+    def normal_forces(self, f: np.ndarray) -> np.ndarray:
+        """(k,) normal components [N] (negative: the base pulls the node)."""
+        return np.asarray(f) @ self.normal
