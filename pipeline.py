@@ -36,6 +36,7 @@ STAGE_MODULES: tuple[str, ...] = (
     "mbs.cli.eigen",
     "mbs.cli.sweep",
     "mbs.cli.labtest",
+    "mbs.cli.track_section",
     "cadfem.cli.run",
 )
 

@@ -12,15 +12,16 @@ torques at rail interfaces. Two static stages, as in the laboratory:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from cadfem.errors import InputError
+from cadfem.errors import InputError, SolverError
 from mbs.bodies.markers import MarkerStates
-from mbs.integrate.static import static_equilibrium
+from mbs.integrate.jacobian import TangentJacobian
 from mbs.scenario.build import scenario_from_dict
 from mbs.system.system import System
 from mbs.track.fastening import FasteningSetup, add_rail_seat
@@ -75,24 +76,79 @@ class SolvedRail:
         return out["force_N"], out["measure_m"]
 
 
+def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, *, load_steps: int,
+            tol: float, max_iterations: int = 60) -> tuple[np.ndarray, int]:
+    """Static equilibrium ``Q(q; s) = 0`` for s = 1/n .. 1 by Newton with the tangent
+    ``K_other + seats.tangent(q)`` (K_other: the constant stiffness of the bodies and the other
+    force sets, by finite differences once); a stage that fails is halved (up to 8 times)."""
+    n = system.n_v
+    v0 = np.zeros(n)
+    total, s_done, ds, splits = 0, 0.0, 1.0 / load_steps, 0
+    while s_done < 1.0 - 1e-12:
+        s = min(1.0, s_done + ds)
+        qt = q.copy()
+        ok = False
+        for _ in range(max_iterations):
+            ev = system.evaluate(0.0, qt, v0, jacobian=False, load_factor=s)
+            Q0 = system.forces(0.0, qt, v0, load_factor=0.0)
+            scale = max(float(np.abs(ev.Q - Q0).max()), float(np.abs(Q0).max()) * 1e-3, 1e-9)
+            if np.abs(ev.Q).max() <= tol * scale:
+                ok = True
+                break
+            K = K_other + seats.tangent(ev.ms, n, s)
+            try:
+                dx = np.linalg.solve(K, ev.Q)
+            except np.linalg.LinAlgError:
+                dx = np.linalg.lstsq(K, ev.Q, rcond=1e-12)[0]
+            if not np.all(np.isfinite(dx)):
+                break
+            qt = system.retract(qt, dx)
+            total += 1
+        if ok:
+            q, s_done = qt, s
+        else:
+            splits += 1
+            ds *= 0.5
+            if splits > 8:
+                raise SolverError(f"rail on seats: static equilibrium did not converge at load factor {s:.4g}")
+    return q, total
+
+
 def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: FasteningSetup,
-                        loads: Sequence[RailLoad], *, load_steps: int = 4, tol: float = 1e-9) -> SolvedRail:
-    """Static equilibrium of the rail in ``body_file`` on rail seats at ``seat_interfaces`` under ``loads``."""
-    markers = {f"seat_{i}": {"at": f"rail.{name}"} for i, name in enumerate(seat_interfaces)}
-    data = {
+                        loads: Sequence[RailLoad], *, load_steps: int = 4, tol: float = 1e-9,
+                        supports: Sequence[str] | None = None, extra: Mapping[str, Any] | None = None) -> SolvedRail:
+    """Static equilibrium of the rail in ``body_file`` on rail seats at ``seat_interfaces`` under ``loads``.
+
+    supports : the sleeper-side marker of every seat (e.g. ``"sleeper_3.seat"``); default a ground
+        marker at the seat's initial frame (a rigid sleeper)
+    extra : scenario tables merged in (``bodies``, ``ground.markers``, ``forces``): sleepers, ballast
+    """
+    markers: dict[str, Any] = {} if supports is not None else {
+        f"seat_{i}": {"at": f"rail.{name}"} for i, name in enumerate(seat_interfaces)}
+    data: dict[str, Any] = {
         "scenario": {"name": "rail_on_seats"},
         "bodies": {"rail": {"type": "flexible_ground", "file": str(body_file)}},
         "ground": {"markers": markers},
         "forces": {f"load_{i}": {"type": "load", "marker": f"rail.{ld.interface}", "force_N": list(ld.force_N),
                                  "torque_Nm": list(ld.torque_Nm), "frame": "global"} for i, ld in enumerate(loads)},
     }
+    if supports is not None and len(supports) != len(seat_interfaces):
+        raise InputError(f"{len(supports)} support markers for {len(seat_interfaces)} rail seats")
+    for key, tbl in (extra or {}).items():
+        if key == "ground":
+            data["ground"]["markers"].update(tbl.get("markers", {}))
+        else:
+            data.setdefault(key, {}).update(tbl)
     scn = scenario_from_dict(data, Path(body_file).parent, "rail_on_seats")
     base = scn.system
     spec = SeatElementSpec()
     parts = []
     for i, name in enumerate(seat_interfaces):
+        a = f"ground.seat_{i}" if supports is None else supports[i]
+        if a not in base.marker_index:
+            raise InputError(f"rail seat {name}: no support marker {a!r}")
         try:
-            ia, ib = base.marker_index[f"ground.seat_{i}"], base.marker_index[f"rail.{name}"]
+            ia, ib = base.marker_index[a], base.marker_index[f"rail.{name}"]
         except KeyError:
             raise InputError(f"{body_file}: the rail body has no interface {name!r}") from None
         parts.append(add_rail_seat(spec, setup, ia, ib, i, label=name))
@@ -101,10 +157,16 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     seats = SeatForces(spec, setup.pad_table(), np.zeros(len(spec)), ())
     seats.m0 = seats.raw_measures(ms0)[0].copy()
     load_sets = [fs for fs in base.force_sets if fs.kind == "load"]
-    stage1 = System(base.groups, [seats], base.constraints, np.zeros(3), "clamps installed")
-    r1 = static_equilibrium(stage1, 0.0, q0, load_steps=load_steps, tol=tol)
-    seats.commit(stage1.marker_states(r1.q, v0))
+    others = [fs for fs in base.force_sets if fs.kind != "load"]
+    if base.n_c:
+        raise InputError("rail on seats: joints are not supported (supports are force elements)")
+    # constant stiffness of the bodies and the linear force sets (bushings), by differences once
+    plain = System(base.groups, others, base.constraints, np.zeros(3), "bodies")
+    K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0)
+    stage1 = System(base.groups, [seats, *others], base.constraints, np.zeros(3), "clamps installed")
+    q1, it1 = _static(stage1, seats, K_other, q0, load_steps=load_steps, tol=tol)
+    seats.commit(stage1.marker_states(q1, v0))
     seats.preload_scaled = False
-    stage2 = System(base.groups, [seats, *load_sets], base.constraints, np.zeros(3), "loaded")
-    r2 = static_equilibrium(stage2, 0.0, r1.q, load_steps=load_steps, tol=tol) if load_sets else r1
-    return SolvedRail(stage2, q0, r1.q, r2.q, seats, tuple(parts), r1.iterations + r2.iterations)
+    stage2 = System(base.groups, [seats, *others, *load_sets], base.constraints, np.zeros(3), "loaded")
+    q2, it2 = _static(stage2, seats, K_other, q1, load_steps=load_steps, tol=tol) if load_sets else (q1, 0)
+    return SolvedRail(stage2, q0, q1, q2, seats, tuple(parts), it1 + it2)

@@ -186,6 +186,40 @@ class SeatForces(ForceSet):
             f[fr] = np.clip(el, -lim, lim) + REGULARIZATION * el
         return f
 
+    def force_rates(self, m: np.ndarray, load_factor: float = 1.0) -> np.ndarray:
+        """(N,) df/dm of every element at measures m (the friction limit's dependence on the pad
+        force is left out: a quasi-Newton tangent)."""
+        d = np.zeros(self.n)
+        sel = self._is["pad"]
+        if sel.any():
+            delta = m[sel] + self.d0[sel]
+            d[sel] = np.where(delta > 0.0, self.w[sel] * self.pad_table(np.maximum(delta, 0.0))[1],
+                              REGULARIZATION * self._pad_k0 * self.w[sel])
+        lin = self._is["linear"]
+        d[lin] = self.k[lin]
+        gap = self._is["gap"]
+        d[gap] = np.where(m[gap] > self.g0[gap], self.k[gap], 0.0)
+        fr = self._is["friction"]
+        if fr.any():
+            f = self.pad_forces(m)
+            N = self.group_normal(f)[self.group[fr]]
+            lim = self.mu[fr] * self.w[fr] * np.maximum(N, 0.0)
+            el = self.k[fr] * (m[fr] - self.slip[fr])
+            d[fr] = np.where(np.abs(el) < lim, self.k[fr], 0.0) + REGULARIZATION * self.k[fr]
+        return d
+
+    def tangent(self, ms: MarkerStates, n_v: int, load_factor: float = 1.0) -> np.ndarray:
+        """(n_v, n_v) approximate -dQ/dv = sum df/dm g g^T (g = dm/dv; the curvature of the
+        measures times the forces is left out)."""
+        m, ga, gb = self.measures(ms)
+        d = self.force_rates(m, load_factor if self.preload_scaled else 1.0)
+        G = np.zeros((self.n, n_v))
+        rows = np.repeat(np.arange(self.n), ga.shape[1])
+        np.add.at(G, (rows, ms.cols[self.ia].ravel()), ga.ravel())
+        rows = np.repeat(np.arange(self.n), gb.shape[1])
+        np.add.at(G, (rows, ms.cols[self.ib].ravel()), gb.ravel())
+        return G.T @ (d[:, None] * G)
+
     # ------------------------------------------------------------------ ForceSet
     def generalized_forces(self, t: float, ms: MarkerStates, v: np.ndarray, n_v: int,
                            load_factor: float = 1.0) -> np.ndarray:

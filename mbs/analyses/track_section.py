@@ -1,0 +1,154 @@
+"""Long rail section (study 5.7, Tables 18-21): a 12.6 m 60E2 rail on 21 rail seats at 0.6 m, the
+fastening model of the lab test at every seat (rigid sleepers), two wheel loads.
+
+Each wheel load is the wheel-rail contact force of the study's vehicle runs (Table 18: typical
+cases of EN 13481-1; Table 20: EN 13481-2 limits for ballasted track): L lateral (outwards, +y),
+V vertical (down), at the contact position (y, z) on the head (y negative = towards the rail
+inside, z down from the top), applied at the head patch above a seat as its force and moment.
+The two wheels stand above seats 9 and 13 (2.4 m apart, symmetric about the middle seat 11;
+the wheelbase is assumed: the nearest multiple of the 0.6 m seat spacing to a 2.5 m bogie).
+
+Output: the gauge-point lateral displacement of the head above every seat (the displacement
+line), its maximum, and the loaded seat's element forces; ``lab_vs_track`` compares with the lab
+test of the same category, clamp and pad (Tables 19 and 21).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cadfem.errors import InputError
+from mbs.analyses.labtest import (
+    _float,
+    fastening_setup,
+    input_from_options,
+    rail_body,
+    run_labtest,
+    summarize,
+)
+from mbs.track.assembly import RailLoad, solve_rail_on_seats
+from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
+from mbs.track.recipe import RECIPES_DIR
+
+SCENARIOS = tuple(TRACK_CONTACT_FORCES)
+LONG_RECIPE = RECIPES_DIR / "rail_long.toml"
+N_SEATS = 21
+#: the wheels stand above the middle seat +- this many seats (1.2 m each side)
+WHEEL_OFFSET_SEATS = 2
+
+
+def long_rail_body(cache_dir: Path | None = None, extra: tuple[str, ...] = ()) -> Path:
+    """The 12.6 m rail body (made once into the body cache)."""
+    return rail_body(LONG_RECIPE, cache_dir, extra)
+
+
+def seat_layout(body_file: Path) -> tuple[np.ndarray, tuple[int, int]]:
+    """(x of the seats seat_1..seat_n [m], the two wheel seats: the middle one +- 2) of a rail body."""
+    from cadfem.flexbody import load
+
+    body = load(body_file)
+    names = set(body.interface_names)
+    n = 0
+    while f"seat_{n + 1}" in names and f"head_{n + 1}" in names:
+        n += 1
+    if n < 5:
+        raise InputError(f"{body_file}: a track section needs >= 5 rail seats with head patches "
+                         f"(seat_i, head_i), found {n}")
+    ref = {i.name: i.reference_point for i in body.interfaces}
+    x = np.array([ref[f"seat_{i}"][0] for i in range(1, n + 1)])
+    mid = (n + 1) // 2
+    return x, (mid - WHEEL_OFFSET_SEATS, mid + WHEEL_OFFSET_SEATS)
+
+
+def wheel_load(scenario: str, seat: int) -> RailLoad:
+    """The contact force of ``scenario`` at the head patch above seat ``seat`` (force, moment about the patch)."""
+    c = TRACK_CONTACT_FORCES[scenario]
+    F = np.array([0.0, c["L_kN"] * 1e3, c["V_kN"] * 1e3])
+    r = np.array([0.0, c["y_mm"] * 1e-3, c["z_mm"] * 1e-3])
+    return RailLoad(f"head_{seat}", tuple(F), tuple(np.cross(r, F)))
+
+
+def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
+                      preload_N: float | None = None, pad_factor: float = 1.0, body_file: Path | None = None,
+                      body_cache: Path | None = None, results_dir: Path | None = None) -> dict[str, Any]:
+    """Solve the long rail section; returns the JSON-ready summary (mm / kN keys)."""
+    if scenario not in SCENARIOS:
+        raise InputError(f"unknown scenario {scenario!r}; valid scenarios: {', '.join(SCENARIOS)}")
+    setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
+                            pad_factor=pad_factor, results_dir=results_dir)
+    body = body_file if body_file is not None else long_rail_body(body_cache)
+    x, wheels = seat_layout(body)
+    n = x.size
+    seats = [f"seat_{i}" for i in range(1, n + 1)]
+    loads = [wheel_load(scenario, s) for s in wheels]
+    sol = solve_rail_on_seats(body, seats, setup, loads)
+    rec = setup.recipe
+    gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m"))
+    line = np.array([sol.point_displacement(f"rail.head_{i}", gauge)[1] for i in range(1, n + 1)])
+    k = int(np.argmax(line))
+    loaded = summarize(sol, setup, seat=f"seat_{wheels[0]}", load_marker=f"head_{wheels[0]}",
+                       load_ref=(0.0, 0.0, 0.0), seat_index=wheels[0] - 1)
+    c = TRACK_CONTACT_FORCES[scenario]
+    return {
+        "scenario": scenario, "clamp": setup.clamp.name, "pad": setup.pad.name,
+        "rail_head_lateral_mm": float(line.max() * 1e3),
+        "rail_head_lateral_at_m": float(x[k]),
+        "displacement_line": {"x_m": x.tolist(), "rail_head_lateral_mm": (line * 1e3).tolist()},
+        "loads": {"L_kN": c["L_kN"], "V_kN": c["V_kN"], "y_mm": c["y_mm"], "z_mm": c["z_mm"],
+                  "wheel_x_m": [float(x[s - 1]) for s in wheels]},
+        "loaded_seat": {key: loaded[key] for key in ("rail_foot_lateral_mm", "rail_rotation_deg", "element_forces")},
+        "fastening": {"lateral_stiffness_kN_mm": None if lateral_stiffness_N_per_m is None
+                      else lateral_stiffness_N_per_m / 1e6,
+                      "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3},
+        "body_file": str(body),
+        "newton_iterations": sol.iterations,
+    }
+
+
+def lab_category(scenario: str) -> str:
+    """The EN 13481-2 category of a track scenario (``typical-C`` -> ``C``)."""
+    return scenario.rsplit("-", 1)[1]
+
+
+def lab_vs_track(scenario: str, clamp: str, pad: str, **options: Any) -> dict[str, float]:
+    """Rail head lateral displacement of the lab test of the scenario's category and of the track [mm]."""
+    lab_opts = {"category": lab_category(scenario), "clamp": clamp, "pad": pad}
+    if options.get("lateral_stiffness_N_per_m") is not None:
+        lab_opts["lateral-stiffness-kN-mm"] = f"{options['lateral_stiffness_N_per_m'] / 1e6:g}"
+    if options.get("preload_N") is not None:
+        lab_opts["preload-kN"] = f"{options['preload_N'] / 1e3:g}"
+    if options.get("pad_factor") not in (None, 1.0):
+        lab_opts["pad-factor"] = f"{options['pad_factor']:g}"
+    lab = run_labtest(input_from_options(lab_opts))
+    track = run_track_section(scenario, clamp, pad, **options)
+    return {"lab_mm": lab["rail_head_lateral_mm"], "track_mm": track["rail_head_lateral_mm"],
+            "delta_mm": lab["rail_head_lateral_mm"] - track["rail_head_lateral_mm"]}
+
+
+# ---------------------------------------------------------------------- sweep contract
+SWEEP_KEYS = ("scenario", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor")
+SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_head_lateral_at_m", "rail_foot_lateral_mm", "rail_rotation_deg")
+
+
+def sweep_case(params: dict[str, str]) -> dict[str, float]:
+    """One long-rail case for the parameter sweeps (picklable, top level): the `pipeline.py
+    track-section` option names without dashes -> values as typed; returns SWEEP_OUTPUTS."""
+    unknown = sorted(set(params) - set(SWEEP_KEYS))
+    if unknown:
+        raise InputError(f"track-section: unknown parameter(s) {', '.join(unknown)}; valid: {', '.join(SWEEP_KEYS)}")
+    for key in ("scenario", "clamp", "pad"):
+        if key not in params:
+            raise InputError(f"track-section: {key} is required (scenarios: {', '.join(SCENARIOS)})")
+    k = _float(params, "lateral-stiffness-kN-mm", 1.0, 1000.0)
+    pre = _float(params, "preload-kN", 1e-3, 1e3)
+    fac = _float(params, "pad-factor", 0.05, 20.0)
+    out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
+                            lateral_stiffness_N_per_m=None if k is None else k * 1e6,
+                            preload_N=None if pre is None else pre * 1e3, pad_factor=1.0 if fac is None else fac)
+    return {"rail_head_lateral_mm": out["rail_head_lateral_mm"], "rail_head_lateral_at_m": out["rail_head_lateral_at_m"],
+            "rail_foot_lateral_mm": out["loaded_seat"]["rail_foot_lateral_mm"],
+            "rail_rotation_deg": out["loaded_seat"]["rail_rotation_deg"]}
+

@@ -1,0 +1,135 @@
+"""Track section with sleepers (study 5.8): the long rail on fastenings on sleepers on ballast, the
+Prud'homme lateral load case.
+
+Every rail seat sits on its own rigid sleeper body (the half under the modelled rail) held by a
+6-DOF ballast bushing: vertical ``k_v``, roll and pitch ``k_v L^2 / 12`` and ``k_v w^2 / 12``,
+longitudinal and lateral ``k_l``, yaw ``k_l w^2 / 12``. The lateral support follows the study's
+approach (Figures 59-62): the unloaded characteristic (21.3 kN/mm) times a load factor growing
+with the sleeper's vertical load, up to the loaded value (25-40 kN/mm) at the most loaded
+sleeper; the vertical loads come from the solution, so the stiffnesses are iterated to a fixed
+point. Load (Prud'homme, study 5.8): two wheels of Q = axle / 2 at 3 m, and the limit lateral
+force ``alpha (10 + 2 Q / 3)`` kN (77 kN for a 200 kN axle) spread over 2 m of rail around the
+leading wheel (by tributary length on the head patches), at the gauge point.
+
+Output: the rail head lateral displacement relative to the sleeper at every seat (and absolute),
+the sleeper lateral displacements, the lateral sleeper stiffness and vertical load per sleeper.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cadfem.errors import InputError
+from mbs.analyses.labtest import fastening_setup
+from mbs.analyses.track_section import long_rail_body, seat_layout
+from mbs.track.assembly import RailLoad, solve_rail_on_seats
+from mbs.track.recipe import RECIPES_DIR
+
+SLEEPER_RECIPE = RECIPES_DIR / "track_sleepers.toml"
+
+
+def sleeper_recipe(path: Path = SLEEPER_RECIPE) -> dict[str, Any]:
+    try:
+        return tomllib.loads(Path(path).read_text())
+    except (FileNotFoundError, tomllib.TOMLDecodeError) as exc:
+        raise InputError(f"track recipe {path}: {exc}") from None
+
+
+def prudhomme_lateral_N(axle_load_N: float, alpha: float = 1.0) -> float:
+    """(sum Y_2m)_lim = alpha (10 + 2 Q / 3) kN with Q the wheel load in kN (study 5.8) [N]."""
+    Q = 0.5 * axle_load_N / 1e3
+    return alpha * (10.0 + 2.0 * Q / 3.0) * 1e3
+
+
+def _tributary(x: np.ndarray, centre: float, length: float, pitch: float) -> np.ndarray:
+    """(n,) shares of a load spread uniformly over [centre - length/2, centre + length/2] by the
+    tributary lengths [x_i - pitch/2, x_i + pitch/2] of the seats."""
+    lo, hi = centre - 0.5 * length, centre + 0.5 * length
+    w = np.clip(np.minimum(x + 0.5 * pitch, hi) - np.maximum(x - 0.5 * pitch, lo), 0.0, None)
+    return w / w.sum()
+
+
+def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float | None = None,
+                       lateral_stiffness_N_per_m: float | None = None, body_file: Path | None = None,
+                       recipe: Path = SLEEPER_RECIPE) -> dict[str, Any]:
+    """Solve the Prud'homme case on the track section with sleepers; JSON-ready summary."""
+    rec = sleeper_recipe(recipe)
+    sl, bal, pru = rec["sleeper"], rec["ballast"], rec["prudhomme"]
+    k_un = float(bal["lateral_unloaded_N_per_m"])
+    k_lo = float(bal["lateral_loaded_N_per_m"] if sleeper_lateral_N_per_m is None else sleeper_lateral_N_per_m)
+    if not k_un <= k_lo <= 10.0 * k_un:
+        raise InputError(f"sleeper-lateral-kN-mm = {k_lo / 1e6:g} must lie between the unloaded {k_un / 1e6:g} "
+                         f"and {10 * k_un / 1e6:g} kN/mm")
+    setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m)
+    body = body_file if body_file is not None else long_rail_body()
+    x, _ = seat_layout(body)
+    n = x.size
+    pitch = float(np.median(np.diff(x)))
+    wb = round(float(pru["wheelbase_m"]) / pitch)
+    mid = (n + 1) // 2
+    lead, trail = mid - wb // 2, mid - wb // 2 + wb
+    if lead < 1 or trail > n:
+        raise InputError(f"{body}: {n} seats are too few for a {pru['wheelbase_m']} m wheelbase")
+    Q = 0.5 * float(pru["axle_load_N"])
+    H = prudhomme_lateral_N(float(pru["axle_load_N"]), float(pru["alpha"]))
+    share = _tributary(x, float(x[lead - 1]), float(pru["length_m"]), pitch)
+    gy, gz = setup.recipe.number("rail", "gauge_y_m"), setup.recipe.number("rail", "gauge_z_m")
+    loads = []
+    for i in range(1, n + 1):
+        F = np.array([0.0, H * share[i - 1], Q if i in (lead, trail) else 0.0])
+        if np.any(F != 0.0):
+            # lateral at the gauge point, vertical on the head top at the centre line
+            T = np.cross([0.0, gy, gz], [0.0, F[1], 0.0])
+            loads.append(RailLoad(f"head_{i}", tuple(F), tuple(T)))
+    h = float(sl["height_m"])
+    kv, L, w = float(bal["vertical_N_per_m"]), float(bal["length_m"]), float(bal["width_m"])
+    foot = setup.recipe.number("rail", "foot_z_m")
+    k_lat = np.full(n, k_un)
+    supports = [f"sleeper_{i}.seat" for i in range(1, n + 1)]
+    sol = None
+    k_used = k_lat.copy()
+    history = []
+    for _ in range(int(bal.get("iterations", 6))):
+        extra = {"bodies": {}, "ground": {"markers": {}}, "forces": {}}
+        for i in range(1, n + 1):
+            extra["bodies"][f"sleeper_{i}"] = {
+                "type": "rigid", "mass_kg": float(sl["mass_kg"]), "inertia_kg_m2": list(sl["inertia_kg_m2"]),
+                "position_m": [float(x[i - 1]), 0.0, foot + 0.5 * h], "markers": {"seat": [0.0, 0.0, -0.5 * h]}}
+            extra["ground"]["markers"][f"ballast_{i}"] = {"position_m": [float(x[i - 1]), 0.0, foot + 0.5 * h]}
+            kl = float(k_lat[i - 1])
+            extra["forces"][f"ballast_{i}"] = {
+                "type": "bushing", "a": f"ground.ballast_{i}", "b": f"sleeper_{i}.cm",
+                "stiffness": [kl, kl, kv, kv * L**2 / 12.0, kv * w**2 / 12.0, kl * w**2 / 12.0]}
+        sol = solve_rail_on_seats(body, [f"seat_{i}" for i in range(1, n + 1)], setup, loads,
+                                  supports=supports, extra=extra)
+        k_used = k_lat.copy()
+        V = np.array([sol.point_displacement(f"sleeper_{i}.cm", (0, 0, 0))[2] for i in range(1, n + 1)]) * kv
+        V = np.maximum(V, 0.0)
+        new = k_un + (k_lo - k_un) * V / max(V.max(), 1e-9)
+        history.append(float(np.abs(new - k_lat).max()))
+        if np.allclose(new, k_lat, rtol=1e-4):
+            break
+        k_lat = new
+    if sol is None:
+        raise InputError(f"{recipe}: [ballast] iterations must be >= 1")
+    head = np.array([sol.point_displacement(f"rail.head_{i}", (0.0, gy, gz))[1] for i in range(1, n + 1)])
+    sleeper = np.array([sol.point_displacement(f"sleeper_{i}.seat", (0, 0, 0))[1] for i in range(1, n + 1)])
+    cm = np.array([sol.point_displacement(f"sleeper_{i}.cm", (0, 0, 0))[1] for i in range(1, n + 1)])
+    rel = head - sleeper
+    return {
+        "clamp": setup.clamp.name, "pad": setup.pad.name,
+        "lateral_force_kN": H / 1e3, "wheel_load_kN": Q / 1e3, "wheel_x_m": [float(x[lead - 1]), float(x[trail - 1])],
+        "rail_head_lateral_rel_sleeper_mm": float(rel.max() * 1e3),
+        "rail_head_lateral_mm": float(head.max() * 1e3),
+        "sleeper_lateral_max_mm": float(sleeper.max() * 1e3),
+        "line": {"x_m": x.tolist(), "rail_head_lateral_mm": (head * 1e3).tolist(),
+                 "rail_head_rel_sleeper_mm": (rel * 1e3).tolist(), "sleeper_lateral_mm": (sleeper * 1e3).tolist(),
+                 "sleeper_cm_lateral_mm": (cm * 1e3).tolist(), "ballast_lateral_kN": (k_used * cm / 1e3).tolist(),
+                 "sleeper_vertical_kN": (V / 1e3).tolist(), "sleeper_lateral_kN_mm": (k_used / 1e6).tolist()},
+        "fixed_point_changes_N_per_m": history,
+        "sleeper_lateral_loaded_kN_mm": k_lo / 1e6,
+    }

@@ -1,0 +1,72 @@
+"""``pipeline.py track-section``: the long rail section under two wheel loads (study 5.7, Tables 18-21).
+
+    python pipeline.py track-section --scenario typical-C --clamp skl14 --pad zw700 --out DIR
+    python pipeline.py track-section --scenario limit-E --clamp skl21 --pad zw700 --lateral-stiffness-kN-mm 70 \\
+        --compare-lab --out DIR
+
+Writes ``DIR/track-section-<scenario>-<clamp>-<pad>.json`` with ``rail_head_lateral_mm`` (the
+maximum along the rail), ``displacement_line`` (x_m, rail_head_lateral_mm above every seat), the
+loads and the loaded seat's element forces; ``--compare-lab`` adds the lab test of the same
+category (``lab_vs_track``: Tables 19 and 21).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from cadfem.cli.common import print_table
+
+NAME = "track-section"
+HELP = "12.6 m rail on 21 fastenings under two wheel loads (scenarios of Tables 18/20): writes track-section-*.json"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
+
+    parser.add_argument("--scenario", required=True, metavar="NAME",
+                        help="track scenario: " + ", ".join(TRACK_CONTACT_FORCES))
+    parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
+    parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000")
+    parser.add_argument("--lateral-stiffness-kN-mm", dest="lateral", default=None, metavar="K",
+                        help="lumped lateral fastening stiffness [kN/mm] instead of guide plates + pad shear + clamps")
+    parser.add_argument("--preload-kN", dest="preload", default=None, metavar="P",
+                        help="rail-seat preload of both clamps [kN] (default: the clamp analysis)")
+    parser.add_argument("--pad-factor", dest="pad_factor", default=None, metavar="F",
+                        help="factor on the pad's vertical stiffness (default 1)")
+    parser.add_argument("--compare-lab", action="store_true",
+                        help="also run the lab test of the scenario's category (Tables 19 and 21)")
+    parser.add_argument("--out", type=Path, default=Path("out"), metavar="DIR", help="output folder (default: out/)")
+
+
+def handler(args: argparse.Namespace) -> int:
+    from cadfem.atomic import write_json
+    from mbs.analyses.labtest import _float
+    from mbs.analyses.track_section import lab_category, run_track_section
+
+    opts = {"lateral-stiffness-kN-mm": args.lateral, "preload-kN": args.preload, "pad-factor": args.pad_factor}
+    opts = {k: str(v) for k, v in opts.items() if v is not None}
+    k = _float(opts, "lateral-stiffness-kN-mm", 1.0, 1000.0)
+    pre = _float(opts, "preload-kN", 1e-3, 1e3)
+    fac = _float(opts, "pad-factor", 0.05, 20.0)
+    kw = {"lateral_stiffness_N_per_m": None if k is None else k * 1e6, "preload_N": None if pre is None else pre * 1e3,
+          "pad_factor": 1.0 if fac is None else fac}
+    s = run_track_section(args.scenario, args.clamp, args.pad, **kw)
+    if args.compare_lab:
+        from mbs.analyses.labtest import input_from_options, run_labtest
+
+        lab_opts = {"category": lab_category(args.scenario), "clamp": args.clamp, "pad": args.pad, **opts}
+        lab = run_labtest(input_from_options(lab_opts))
+        s["lab_vs_track"] = {"lab_mm": lab["rail_head_lateral_mm"], "track_mm": s["rail_head_lateral_mm"],
+                             "delta_mm": lab["rail_head_lateral_mm"] - s["rail_head_lateral_mm"]}
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = write_json(args.out / f"track-section-{s['scenario']}-{s['clamp']}-{s['pad'].lower()}.json", s)
+    rows = [("wheel loads L / V [kN]", f"{s['loads']['L_kN']:g} / {s['loads']['V_kN']:g}"),
+            ("rail head lateral, max [mm]", f"{s['rail_head_lateral_mm']:.3f} at x = {s['rail_head_lateral_at_m']:.1f} m"),
+            ("loaded seat: foot lateral [mm]", f"{s['loaded_seat']['rail_foot_lateral_mm']:.3f}"),
+            ("loaded seat: rail rotation [deg]", f"{s['loaded_seat']['rail_rotation_deg']:.3f}")]
+    if "lab_vs_track" in s:
+        rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
+    print_table(("quantity", "value"), rows, title=f"track-section {s['scenario']} {s['clamp']} {s['pad']}")
+    print(f"wrote {path}")
+    return 0

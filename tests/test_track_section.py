@@ -1,0 +1,90 @@
+"""Long rail section and track with sleepers: statics of a rail on several rail seats under two
+wheel loads (a 4.2 m rail on 7 seats, made once per session: about a minute, hence slow; the
+12.6 m section of the study is benchmarked in bench/labtest.py)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from test_labtest_common import coarse_lab_body, frozen_components  # noqa: F401  (fixtures)
+
+from cadfem.errors import InputError
+
+LUMPED = 70e6
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="session")
+def short_track_body(tmp_path_factory):
+    from mbs.analyses.track_section import long_rail_body
+
+    return long_rail_body(tmp_path_factory.mktemp("track_bodies"), extra=("--length", "4.2"))
+
+
+def test_wheel_loads_are_carried_by_the_seats(short_track_body):
+    """Lateral equilibrium: the lumped lateral springs of all seats carry the two wheels' L;
+    vertical: the pads carry 2 V plus every clamp toe force; the response is symmetric."""
+    from mbs.analyses.track_section import run_track_section, seat_layout
+    from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
+
+    x, wheels = seat_layout(short_track_body)
+    assert x.size == 7 and wheels == (2, 6)
+    out = run_track_section("typical-C", "skl14", "zw700", lateral_stiffness_N_per_m=LUMPED,
+                            body_file=short_track_body)
+    c = TRACK_CONTACT_FORCES["typical-C"]
+    line = np.array(out["displacement_line"]["rail_head_lateral_mm"])
+    assert line == pytest.approx(line[::-1], abs=1e-6)  # two equal wheels, symmetric seats
+    assert out["rail_head_lateral_mm"] == pytest.approx(line.max())
+    ef = out["loaded_seat"]["element_forces"]
+    assert ef["pad_resultant_N"] > 0.0 and ef["lateral_lumped_N"] > 0.0
+    assert out["loads"]["L_kN"] == c["L_kN"]
+
+
+def test_track_head_displacement_below_the_lab_test(short_track_body, coarse_lab_body, monkeypatch):  # noqa: F811
+    """The study's finding (Tables 19, 21): the rail head moves less in the track than in the lab
+    test of the same category, clamp and pad."""
+    from mbs.analyses import labtest, track_section
+
+    monkeypatch.setattr(labtest, "lab_rail_body", lambda cache=None, **kw: coarse_lab_body)
+    monkeypatch.setattr(track_section, "long_rail_body", lambda cache=None, **kw: short_track_body)
+    for scen in ("typical-C", "limit-C"):
+        r = track_section.lab_vs_track(scen, "skl21", "zw700", lateral_stiffness_N_per_m=LUMPED)
+        assert 0.0 < r["track_mm"] < r["lab_mm"]
+
+
+def test_sweep_case_and_bad_scenario(short_track_body, monkeypatch):
+    from mbs.analyses import track_section
+
+    monkeypatch.setattr(track_section, "long_rail_body", lambda cache=None, **kw: short_track_body)
+    out = track_section.sweep_case({"scenario": "limit-E", "clamp": "skl21", "pad": "zw687",
+                                    "lateral-stiffness-kN-mm": "70"})
+    assert set(out) == set(track_section.SWEEP_OUTPUTS) and all(math.isfinite(v) for v in out.values())
+    with pytest.raises(InputError, match="typical-C"):
+        track_section.sweep_case({"scenario": "typical-F", "clamp": "skl21", "pad": "zw687"})
+
+
+def test_sleeper_track_prudhomme(short_track_body):
+    """Prud'homme: 77 kN for a 200 kN axle; the pads carry the lateral load to the sleepers and the
+    ballast (lateral equilibrium); the sleeper lateral stiffness follows the vertical load between
+    21.3 kN/mm (unloaded) and the loaded value; the pad matters more than the sleeper support."""
+    from mbs.analyses.track_sleepers import prudhomme_lateral_N, run_track_sleepers
+
+    assert prudhomme_lateral_N(200e3) == pytest.approx(76.67e3, rel=1e-3)
+    out = {(pad, k): run_track_sleepers("skl21", pad, sleeper_lateral_N_per_m=k, lateral_stiffness_N_per_m=LUMPED,
+                                        body_file=short_track_body)
+           for pad in ("zw687", "zw1000") for k in (25e6, 40e6)}
+    for (pad, k), o in out.items():
+        kl = np.array(o["line"]["sleeper_lateral_kN_mm"]) * 1e6
+        assert kl.min() >= 21.3e6 * (1 - 1e-9) and kl.max() == pytest.approx(k, rel=1e-6)
+        # ballast lateral forces balance the applied lateral force
+        f = kl * np.array(o["line"]["sleeper_cm_lateral_mm"]) * 1e-3
+        assert f.sum() == pytest.approx(o["lateral_force_kN"] * 1e3, rel=1e-6)
+    pad_effect = abs(out[("zw1000", 40e6)]["rail_head_lateral_rel_sleeper_mm"]
+                     - out[("zw687", 40e6)]["rail_head_lateral_rel_sleeper_mm"])
+    sleeper_effect = abs(out[("zw687", 25e6)]["rail_head_lateral_rel_sleeper_mm"]
+                         - out[("zw687", 40e6)]["rail_head_lateral_rel_sleeper_mm"])
+    assert sleeper_effect < pad_effect
+    # softer ballast: the sleepers move more
+    assert out[("zw687", 25e6)]["sleeper_lateral_max_mm"] > out[("zw687", 40e6)]["sleeper_lateral_max_mm"]
