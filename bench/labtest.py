@@ -31,6 +31,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--components", type=Path, default=None, help="folder of frozen component results")
     ap.add_argument("--lateral-model", choices=("lumped", "components"), default="lumped")
     ap.add_argument("--skip-sensitivity", action="store_true")
+    ap.add_argument("--skip-labtest", action="store_true", help="skip Tables 14-15")
+    ap.add_argument("--track", action="store_true", help="also Tables 19 and 21 on the 12.6 m section (minutes)")
     args = ap.parse_args(argv)
     if args.components is not None:
         os.environ["MBS_COMPONENT_RESULTS"] = str(args.components.resolve())
@@ -50,6 +52,10 @@ def main(argv: list[str] | None = None) -> int:
     lab_rail_body()
     t_body = time.perf_counter() - t0
     lat = {"lateral-stiffness-kN-mm": "70"} if args.lateral_model == "lumped" else {}
+    if args.track:
+        _track_tables(lat)
+    if args.skip_labtest:
+        return 0
     rows, times, worst = [], [], [0.0, 0.0]
     for cat in ("C", "D", "E"):
         for clamp in CLAMPS:
@@ -88,6 +94,38 @@ def main(argv: list[str] | None = None) -> int:
                          f"{o['rail_rotation_deg']:.2f}"])
         print_table([key, "head study", "head", "rot study deg", "rot deg"], rows, title=title)
     return 0
+
+
+def _track_tables(lat: dict[str, str]) -> None:
+    """Tables 19 and 21: lab test vs the 12.6 m section, every cell the study gives."""
+    from cadfem.cli.common import print_table
+    from mbs.analyses.labtest import sweep_case
+    from mbs.analyses.track_section import (
+        lab_category,
+        long_rail_body,
+        run_track_section,
+    )
+    from mbs.track.data.study_tables import TABLES19_21_LAB_TRACK_MM
+
+    t = time.perf_counter()
+    long_rail_body()
+    print(f"12.6 m rail body (made or read from cache): {time.perf_counter() - t:.1f} s", flush=True)
+    k = float(lat["lateral-stiffness-kN-mm"]) * 1e6 if lat else None
+    rows, worst, times, smaller = [], 0.0, [], True
+    for (scen, clamp, pad), (lab_ref, track_ref) in TABLES19_21_LAB_TRACK_MM.items():
+        lab = sweep_case({"category": lab_category(scen), "clamp": clamp, "pad": pad.lower(), **lat})
+        t = time.perf_counter()
+        tr = run_track_section(scen, clamp, pad.lower(), lateral_stiffness_N_per_m=k)
+        times.append(time.perf_counter() - t)
+        worst = max(worst, abs(tr["rail_head_lateral_mm"] - track_ref))
+        smaller = smaller and tr["rail_head_lateral_mm"] < lab["rail_head_lateral_mm"]
+        rows.append([scen, clamp, pad, f"{lab_ref:.2f}", f"{lab['rail_head_lateral_mm']:.2f}", f"{track_ref:.2f}",
+                     f"{tr['rail_head_lateral_mm']:.2f}", f"{tr['loaded_seat']['rail_rotation_deg']:.2f}"])
+        print("  " + "  ".join(rows[-1]), flush=True)
+    print_table(["scenario", "clamp", "pad", "lab study", "lab", "track study", "track", "track rot deg"], rows,
+                title="Tables 19 (typical) and 21 (limit): rail head lateral [mm], lab test vs 12.6 m section")
+    print(f"track < lab in every cell: {smaller}; largest deviation from the study's track values: {worst:.2f} mm; "
+          f"one 12.6 m case: median {sorted(times)[len(times) // 2]:.1f} s", flush=True)
 
 
 if __name__ == "__main__":

@@ -88,3 +88,25 @@ def test_sleeper_track_prudhomme(short_track_body):
     assert sleeper_effect < pad_effect
     # softer ballast: the sleepers move more
     assert out[("zw687", 25e6)]["sleeper_lateral_max_mm"] > out[("zw687", 40e6)]["sleeper_lateral_max_mm"]
+
+
+def test_cli_track_section_and_prudhomme(short_track_body, monkeypatch, tmp_path):
+    import json
+
+    import pipeline
+    from mbs.analyses import track_section, track_sleepers
+
+    monkeypatch.setattr(track_section, "long_rail_body", lambda cache=None, **kw: short_track_body)
+    monkeypatch.setattr(track_sleepers, "long_rail_body", lambda cache=None, **kw: short_track_body)
+    assert pipeline.main(["track-section", "--scenario", "limit-C", "--clamp", "skl21", "--pad", "zw700",
+                          "--lateral-stiffness-kN-mm", "70", "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "track-section-limit-C-skl21-zw700.json").read_text())
+    assert data["rail_head_lateral_mm"] == pytest.approx(max(data["displacement_line"]["rail_head_lateral_mm"]))
+    assert len(data["displacement_line"]["x_m"]) == 7
+    assert pipeline.main(["track-section", "--scenario", "prudhomme", "--clamp", "skl21", "--pad", "zw687",
+                          "--lateral-stiffness-kN-mm", "70", "--sleeper-lateral-kN-mm", "30",
+                          "--out", str(tmp_path)]) == 0
+    pr = json.loads((tmp_path / "track-section-prudhomme-skl21-zw687.json").read_text())
+    assert pr["sleeper_lateral_loaded_kN_mm"] == pytest.approx(30.0)
+    assert pipeline.main(["track-section", "--scenario", "typical-Z", "--clamp", "skl21", "--pad", "zw687",
+                          "--out", str(tmp_path)]) == 2

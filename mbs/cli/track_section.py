@@ -25,7 +25,11 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
 
     parser.add_argument("--scenario", required=True, metavar="NAME",
-                        help="track scenario: " + ", ".join(TRACK_CONTACT_FORCES))
+                        help="track scenario: " + ", ".join(TRACK_CONTACT_FORCES) + "; or prudhomme (the rail on "
+                             "sleepers on ballast under the Prud'homme limit lateral force, study 5.8)")
+    parser.add_argument("--sleeper-lateral-kN-mm", dest="sleeper_lateral", type=float, default=None, metavar="K",
+                        help="prudhomme: lateral sleeper support of the most loaded sleeper [kN/mm] (25-40; "
+                             "default mbs/track/recipes/track_sleepers.toml)")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000")
     parser.add_argument("--lateral-stiffness-kN-mm", dest="lateral", default=None, metavar="K",
@@ -51,6 +55,8 @@ def handler(args: argparse.Namespace) -> int:
     fac = _float(opts, "pad-factor", 0.05, 20.0)
     kw = {"lateral_stiffness_N_per_m": None if k is None else k * 1e6, "preload_N": None if pre is None else pre * 1e3,
           "pad_factor": 1.0 if fac is None else fac}
+    if args.scenario == "prudhomme":
+        return _prudhomme(args, kw)
     s = run_track_section(args.scenario, args.clamp, args.pad, **kw)
     if args.compare_lab:
         from mbs.analyses.labtest import input_from_options, run_labtest
@@ -68,5 +74,26 @@ def handler(args: argparse.Namespace) -> int:
     if "lab_vs_track" in s:
         rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
     print_table(("quantity", "value"), rows, title=f"track-section {s['scenario']} {s['clamp']} {s['pad']}")
+    print(f"wrote {path}")
+    return 0
+
+
+def _prudhomme(args: argparse.Namespace, kw: dict) -> int:
+    from cadfem.atomic import write_json
+    from mbs.analyses.track_sleepers import run_track_sleepers
+
+    if kw["preload_N"] is not None or kw["pad_factor"] != 1.0:
+        from cadfem.errors import InputError
+
+        raise InputError("track-section --scenario prudhomme: --preload-kN and --pad-factor are not supported")
+    s = run_track_sleepers(args.clamp, args.pad, lateral_stiffness_N_per_m=kw["lateral_stiffness_N_per_m"],
+                           sleeper_lateral_N_per_m=None if args.sleeper_lateral is None else args.sleeper_lateral * 1e6)
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = write_json(args.out / f"track-section-prudhomme-{s['clamp']}-{s['pad'].lower()}.json", s)
+    rows = [("lateral force [kN] over 2 m / wheel load [kN]", f"{s['lateral_force_kN']:.1f} / {s['wheel_load_kN']:.0f}"),
+            ("rail head lateral rel. sleeper, max [mm]", f"{s['rail_head_lateral_rel_sleeper_mm']:.3f}"),
+            ("rail head lateral, max [mm]", f"{s['rail_head_lateral_mm']:.3f}"),
+            ("sleeper lateral, max [mm]", f"{s['sleeper_lateral_max_mm']:.3f}")]
+    print_table(("quantity", "value"), rows, title=f"track-section prudhomme {s['clamp']} {s['pad']}")
     print(f"wrote {path}")
     return 0
