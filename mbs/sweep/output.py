@@ -63,6 +63,18 @@ def _as_float(text: str) -> float | None:
     return v if math.isfinite(v) else None
 
 
+def _flat_limits(ax: Any, values: list[float]) -> None:
+    """An output constant to 1e-9 (relative) gets limits of +-5 % around it, not an axis of
+    round-off noise with an offset label."""
+    if not values:
+        return
+    lo, hi = min(values), max(values)
+    mid = 0.5 * (lo + hi)
+    if hi - lo <= 1e-9 * max(abs(mid), 1e-300):
+        half = 0.05 * abs(mid) if mid else 1.0
+        ax.set_ylim(mid - half, mid + half)
+
+
 def write_plot(path: Path, res: SweepResult) -> Path:
     """The sweep plot as PNG (matplotlib, Agg backend)."""
     import matplotlib
@@ -78,7 +90,8 @@ def write_plot(path: Path, res: SweepResult) -> Path:
     xpos = {v: (xnum[i] if numeric_x else float(i)) for i, v in enumerate(xvalues)}
     outs = numeric_outputs(res)
     n_ax = max(1, len(outs))
-    fig, axes = plt.subplots(n_ax, 1, figsize=(7.0, 2.4 * n_ax + 0.8), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(n_ax, 1, figsize=(7.0, 2.4 * n_ax + 0.8), sharex=True, squeeze=False,
+                             layout="constrained")
     groups: dict[tuple[str, ...], list[Any]] = {}
     for c in res.cases:
         groups.setdefault(tuple(c.params[o] for o in others), []).append(c)
@@ -94,6 +107,7 @@ def write_plot(path: Path, res: SweepResult) -> Path:
         for xf in failed:
             ax.axvline(xf, color="0.8", linestyle=":", linewidth=1.0)
         ax.set_ylabel(out)
+        _flat_limits(ax, [c.outputs[out] for c in res.cases if c.ok and isinstance(c.outputs.get(out), float)])
         ax.grid(True, alpha=0.3)
         if others and len(groups) > 1:
             ax.legend(fontsize="small")
@@ -107,7 +121,6 @@ def write_plot(path: Path, res: SweepResult) -> Path:
     fixed = ", ".join(f"{k}={v}" for k, v in res.fixed.items())
     title = f"sweep {res.case}: {len(res.cases)} cases, {res.n_failed} failed"
     fig.suptitle(title + (f"\n{fixed}" if fixed else ""), fontsize="medium")
-    fig.tight_layout()
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", dpi=110)
     plt.close(fig)
