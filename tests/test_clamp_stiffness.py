@@ -64,3 +64,24 @@ def test_stiffness_input_is_checked(preloaded) -> None:
         clamp_stiffness(preloaded, "vertical")
     with pytest.raises(InputError, match="increasing positive"):
         clamp_stiffness(preloaded, "lateral", (1e-3, 5e-4))
+
+
+def test_coulomb_toes_slide_at_the_friction_limit(preloaded, lateral) -> None:
+    """With Coulomb toes (mu = 0.1) the installation has left the toes sliding outwards on the
+    cone, so the friction cannot add resistance in that direction and can at most reverse in
+    the other: the lateral force of one clamp stays within 2 mu N of the preload's (plus the
+    1:14 foot normal's share of the toe-force change), and once the toes slide it stops
+    growing (a plateau, unlike the stuck toes' line)."""
+    from cadfem.fe.contact import FRICTION_RTOL
+
+    st = clamp_stiffness(preloaded, "lateral", D, toes="friction")
+    mu = preloaded.spec.toe_friction
+    N = preloaded.at.clamp_force
+    F = np.concatenate([st.clamp_force_pos, st.clamp_force_neg])
+    assert np.abs(F).max() <= 2.0 * mu * N * (1.0 + 1.0 / 14.0)
+    # sliding at 0.5 and 1 mm in both directions: some toe is on the cone, the force flat
+    for use in (st.friction_use_pos[1:], st.friction_use_neg[1:]):
+        assert np.allclose(use, 1.0, atol=10 * FRICTION_RTOL)
+    assert st.clamp_force_neg[2] == pytest.approx(st.clamp_force_neg[1], rel=1e-2)
+    # far below the stuck toes' resistance
+    assert np.abs(F).max() < 0.25 * lateral.clamp_force_pos[-1]
