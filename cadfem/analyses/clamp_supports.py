@@ -18,8 +18,9 @@ Tables 7 and 8) as far as the clamp alone allows:
   :mod:`cadfem.analyses.clamp_seat` (a layer of ``seat_thickness_m`` under a strip of
   ``seat_contact_width_m``: normal, and the mean of across and along for both tangential
   directions), times each node's tributary length. The loop can roll and twist in its groove
-  against the plastic's elasticity; the total spring is mesh-independent (it is k' times the
-  bonded length);
+  against the plastic's elasticity; the bonded stretch is found on the exact centre-line, so
+  the total spring (k' times the bonded length) converges with the mesh (its nodes resolve
+  the stretch to a node spacing);
 - ``"elastic"``: the same foundation, but unilateral in the normal direction and tied
   tangentially only while in contact, under the whole bottom line. With the reconstructed
   Skl 14 the loop then touches its seat at a single node and the seat's stiffness is k' times
