@@ -97,3 +97,26 @@ def test_bad_seat_input_is_refused() -> None:
         seat_stiffness(PLASTIC, -0.01, 0.005)
     with pytest.raises(InputError, match="width must be a positive length"):
         seat_stiffness(PLASTIC, 0.01, 0.0)
+
+
+def test_bad_supports_tables_are_refused() -> None:
+    """The recipe's [supports] table: unknown fields and values outside their ranges are named."""
+    from types import SimpleNamespace
+
+    from cadfem.analyses.clamp_supports import SupportSpec, support_spec
+
+    def recipe(**table):
+        return SimpleNamespace(path="meshes/clamp_test.toml", raw={"supports": table})
+
+    with pytest.raises(InputError, match=r"meshes/clamp_test.toml: \[supports\] has unknown fields seat_E"):
+        support_spec(recipe(seat_E=1e9))
+    with pytest.raises(InputError, match="seat must be one of bonded, elastic, rigid, got 'glued'"):
+        support_spec(recipe(seat="glued"))
+    with pytest.raises(InputError, match="load must be one of washer, point"):
+        support_spec(recipe(load="screw"))
+    with pytest.raises(InputError, match="toe_friction must be >= 0"):
+        support_spec(recipe(toe_friction=-0.1))
+    with pytest.raises(InputError, match="seat_bond_gap must be a positive number"):
+        support_spec(recipe(seat_bond_gap_m=0.0))
+    spec = support_spec(recipe(rail_pad="none", seat="rigid", load="point", toe_friction=0.0))
+    assert spec == SupportSpec(toe_friction=0.0, rail_pad=None, seat="rigid", load="point")
