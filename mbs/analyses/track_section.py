@@ -46,18 +46,24 @@ def long_rail_body(cache_dir: Path | None = None, extra: tuple[str, ...] = ()) -
 
 
 def seat_layout(body_file: Path) -> tuple[np.ndarray, tuple[int, int]]:
-    """(x of the seats seat_1..seat_n [m], the two wheel seats: the middle one +- 2) of a rail body."""
-    from cadfem.flexbody import load
+    """(x of the seats seat_1..seat_n [m], the two wheel seats: the middle one +- 2) of a rail body
+    (reads only the interface table of the file, docs/flexbody-format.md)."""
+    import h5py
 
-    body = load(body_file)
-    names = set(body.interface_names)
+    try:
+        with h5py.File(body_file, "r") as f:
+            listed = [n.decode() if isinstance(n, bytes) else str(n) for n in f["interfaces/names"][()]]
+            points = np.asarray(f["interfaces/reference_points"][()], dtype=np.float64)
+    except (OSError, KeyError) as exc:
+        raise InputError(f"{body_file}: not a flexible-body file with interfaces ({exc})") from None
+    names = set(listed)
     n = 0
     while f"seat_{n + 1}" in names and f"head_{n + 1}" in names:
         n += 1
     if n < 5:
         raise InputError(f"{body_file}: a track section needs >= 5 rail seats with head patches "
                          f"(seat_i, head_i), found {n}")
-    ref = {i.name: i.reference_point for i in body.interfaces}
+    ref = dict(zip(listed, points))
     x = np.array([ref[f"seat_{i}"][0] for i in range(1, n + 1)])
     mid = (n + 1) // 2
     return x, (mid - WHEEL_OFFSET_SEATS, mid + WHEEL_OFFSET_SEATS)
