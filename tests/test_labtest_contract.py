@@ -74,3 +74,29 @@ def test_bad_input_names_the_culprit(params, words):
     msg = str(exc.value)
     for w in words:
         assert w in msg
+
+
+def test_clamp_figures_come_from_the_analysis_results(tmp_path, monkeypatch):
+    """The preload is read from the clamp analysis' JSON (an improved analysis flows in); a missing
+    result names the stage that makes it."""
+    import shutil
+
+    from test_labtest_common import COMPONENT_RESULTS
+
+    from mbs.track.params import clamp_figures
+    from mbs.track.recipe import load_fastening_recipe
+
+    for f in COMPONENT_RESULTS.glob("*.json"):
+        shutil.copy(f, tmp_path / f.name)
+    data = json.loads((tmp_path / "preload-skl14.json").read_text())
+    data["clamp_force_N"] = 9000.0
+    (tmp_path / "preload-skl14.json").write_text(json.dumps(data))
+    rec = load_fastening_recipe()
+    fig = clamp_figures(rec, "skl14", results_dir=tmp_path, need_stiffness=False)
+    assert fig.preload_N == 9000.0
+    # the vertical rate is the slope of the analysis' load-deflection curve at 12 mm
+    curve = {round(p["deflection_mm"], 6): p["clamp_force_N"] for p in data["curve"]}
+    assert fig.vertical_N_per_m == pytest.approx((curve[13.5] - curve[10.5]) / 3e-3, rel=0.02)
+    (tmp_path / "preload-skl21.json").unlink()
+    with pytest.raises(InputError, match="pipeline.py preload --clamp skl21"):
+        clamp_figures(rec, "skl21", results_dir=tmp_path, need_stiffness=False)
