@@ -22,6 +22,7 @@ import numpy as np
 from cadfem.errors import InputError, SolverError
 from mbs.bodies.markers import MarkerStates
 from mbs.integrate.jacobian import TangentJacobian
+from mbs.integrate.static import static_equilibrium
 from mbs.scenario.build import scenario_from_dict
 from mbs.system.system import System
 from mbs.track.fastening import FasteningSetup, add_rail_seat
@@ -114,6 +115,17 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
     return q, total
 
 
+def _solve_stage(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, load_steps: int,
+                 tol: float) -> tuple[np.ndarray, int]:
+    """The quasi-Newton solution; where it fails (stick-slip or gap switching that the approximate
+    tangent does not follow), the multibody static solver with the finite-difference tangent."""
+    try:
+        return _static(system, seats, K_other, q, load_steps=load_steps, tol=tol)
+    except SolverError:
+        r = static_equilibrium(system, 0.0, q, load_steps=4 * load_steps, tol=tol)
+        return r.q, r.iterations
+
+
 def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: FasteningSetup,
                         loads: Sequence[RailLoad], *, load_steps: int = 4, tol: float = 1e-9,
                         supports: Sequence[str] | None = None, extra: Mapping[str, Any] | None = None) -> SolvedRail:
@@ -164,9 +176,9 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     plain = System(base.groups, others, base.constraints, np.zeros(3), "bodies")
     K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0)
     stage1 = System(base.groups, [seats, *others], base.constraints, np.zeros(3), "clamps installed")
-    q1, it1 = _static(stage1, seats, K_other, q0, load_steps=load_steps, tol=tol)
+    q1, it1 = _solve_stage(stage1, seats, K_other, q0, load_steps, tol)
     seats.commit(stage1.marker_states(q1, v0))
     seats.preload_scaled = False
     stage2 = System(base.groups, [seats, *others, *load_sets], base.constraints, np.zeros(3), "loaded")
-    q2, it2 = _static(stage2, seats, K_other, q1, load_steps=load_steps, tol=tol) if load_sets else (q1, 0)
+    q2, it2 = _solve_stage(stage2, seats, K_other, q1, load_steps, tol) if load_sets else (q1, 0)
     return SolvedRail(stage2, q0, q1, q2, seats, tuple(parts), it1 + it2)
