@@ -107,6 +107,9 @@ def fastening_setup(clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | 
         clamps can give. lateral_stiffness_N_per_m : the lumped lateral stiffness or None.
     """
     rec = recipe if recipe is not None else load_fastening_recipe()
+    if rec.get("sleeper", "default") != "rigid":
+        raise InputError(f"{rec.path}: [sleeper] default = {rec.get('sleeper', 'default')!r}: only the rigid sleeper "
+                         "block is modelled (the track with sleepers on ballast: track-section --scenario prudhomme)")
     name = clamp.lower().replace(" ", "")
     if name not in rec.clamp_names:
         raise InputError(f"unknown clamp {clamp!r}; valid clamps: {', '.join(rec.clamp_names)}")
