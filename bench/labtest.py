@@ -33,6 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--skip-sensitivity", action="store_true")
     ap.add_argument("--skip-labtest", action="store_true", help="skip Tables 14-15")
     ap.add_argument("--track", action="store_true", help="also Tables 19 and 21 on the 12.6 m section (minutes)")
+    ap.add_argument("--stop-sensitivity", action="store_true",
+                    help="only the middle-bend stop's clearance / stiffness sensitivity (category C, Skl 21)")
     args = ap.parse_args(argv)
     if args.components is not None:
         os.environ["MBS_COMPONENT_RESULTS"] = str(args.components.resolve())
@@ -52,6 +54,9 @@ def main(argv: list[str] | None = None) -> int:
     lab_rail_body()
     t_body = time.perf_counter() - t0
     lat = {"lateral-stiffness-kN-mm": "70"} if args.lateral_model == "lumped" else {}
+    if args.stop_sensitivity:
+        _stop_sensitivity(lat)
+        return 0
     if args.track:
         _track_tables(lat)
     if args.skip_labtest:
@@ -94,6 +99,34 @@ def main(argv: list[str] | None = None) -> int:
                          f"{o['rail_rotation_deg']:.2f}"])
         print_table([key, "head study", "head", "rot study deg", "rot deg"], rows, title=title)
     return 0
+
+
+def _stop_sensitivity(lat: dict[str, str]) -> None:
+    """Head, foot, rotation of category C / Skl 21 on the three pads (and Table 22's 10 and 30 kN)
+    for the middle-bend stop's clearance c = 0.5..3 mm, its stiffness, and no stop."""
+    from cadfem.cli.common import print_table
+    from mbs.analyses.labtest import flat_outputs, input_from_options, run_labtest
+    from mbs.track.data.study_tables import PADS
+    from mbs.track.recipe import load_fastening_recipe
+
+    variants: list[tuple[str, dict[str, object]]] = [("no stop", {"clamps.middle_bend_stop": False})]
+    variants += [(f"c = {c:g} mm", {f"clamps.{n}.stop_clearance_m": c * 1e-3 for n in ("skl14", "skl21", "skl28")})
+                 for c in (0.5, 1.0, 1.5, 2.0, 3.0)]
+    variants += [(f"c = 1 mm, k = {k:g} kN/mm", {"clamps.stop_stiffness_N_per_m": k * 1e6}) for k in (25, 100, 200)]
+    cases = [(p.lower(), None) for p in PADS] + [("zw1000", "10"), ("zw1000", "30")]
+    rows = []
+    for name, ov in variants:
+        rec = load_fastening_recipe(overrides=ov)
+        row = [name]
+        for pad, pre in cases:
+            opts = {"category": "C", "clamp": "skl21", "pad": pad, **lat, **({"preload-kN": pre} if pre else {})}
+            o = flat_outputs(run_labtest(input_from_options(opts), recipe=rec))
+            row += [f"{o['rail_head_lateral_mm']:.2f}", f"{o['rail_foot_lateral_mm']:.2f}", f"{o['rail_rotation_deg']:.2f}"]
+        rows.append(row)
+        print("  " + "  ".join(row), flush=True)
+    head = ["variant"] + [f"{p}{'' if pre is None else ' ' + pre + ' kN'} {q}" for p, pre in cases
+                          for q in ("head", "foot", "rot")]
+    print_table(head, rows, title="middle-bend stop sensitivity: category C, Skl 21 [mm, deg]")
 
 
 def _track_tables(lat: dict[str, str]) -> None:

@@ -26,9 +26,15 @@ def test_sweep_case_flat_outputs(coarse_lab_body, monkeypatch):  # noqa: F811
     assert all(isinstance(v, float) and math.isfinite(v) for v in out.values())
     # the lumped spring carries the whole lateral load component P sin(alpha) (static equilibrium)
     assert out["lateral_support_kN"] == pytest.approx(75.0 * math.sin(math.radians(33.0)), rel=1e-6)
-    # vertical equilibrium: the pad carries the load's vertical component and the clamp toe forces
+    # vertical equilibrium: the pad carries the load's vertical component, the clamp toe forces and
+    # the middle-bend stops' contact forces (both push the foot down)
     toes = sum(summary["element_forces"]["clamp_toes_N"].values())
-    assert out["pad_resultant_kN"] * 1e3 == pytest.approx(75e3 * math.cos(math.radians(33.0)) + toes, rel=1e-6)
+    stops = sum(summary["element_forces"]["middle_bend_stops_N"].values())
+    assert stops > 0.0  # Zw 1000 under category C: the gauge-side stop is closed
+    assert summary["middle_bend_stop_contact"]["clamp_gauge.middle_bend_stop"]["closed"]
+    assert not summary["middle_bend_stop_contact"]["clamp_field.middle_bend_stop"]["closed"]
+    assert out["pad_resultant_kN"] * 1e3 == pytest.approx(75e3 * math.cos(math.radians(33.0)) + toes + stops,
+                                                          rel=1e-6)
     assert out["rail_head_lateral_mm"] > out["rail_foot_lateral_mm"] > 0.0
 
 

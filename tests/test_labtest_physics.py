@@ -111,3 +111,43 @@ def test_stiff_supports_give_the_rails_own_web_bending(coarse_lab_body):  # noqa
     ref_mm = _fe_head_displacement(load) * 1e3
     assert ref_mm > 0.05  # the web bends measurably
     assert out["rail_head_lateral_mm"] == pytest.approx(ref_mm, abs=rigid_mm + 1e-4)
+
+
+def test_middle_bend_stop_closes_as_a_spring_on_the_rigid_foot(coarse_lab_body):  # noqa: F811
+    """A linear pad, clamps with constant toe forces (no rate, no tangential stiffness) and their
+    middle-bend stops (installed clearance c, stiffness k_st at y = -+73 mm): the gauge-side stop closes and the seat's vertical w and roll
+    theta solve the small-rotation equilibrium of a rigid foot on the pad plus one unilateral spring,
+        k_v w - k_st (theta y - w - c) = F_z,    K_r theta + k_st (theta y - w - c) y = M_x,
+    (K_r = k_v b^2 / 12); the stop's force is k_st (theta y - w - c) and the field-side stop stays open."""
+    k_v, ratio, c, k_st = 300e6, 0.2, 2e-5, 100e6
+    rec = load_fastening_recipe(overrides={"pad.shear_ratio": ratio, "pad.shear_law": "elastic",
+                                           "guide_plate.gap_m": 0.01, "clamps.skl21.stop_clearance_m": c,
+                                           "clamps.stop_stiffness_N_per_m": k_st})
+    d = np.array([0.0, 1.0])
+    pad = RailPad("linear", 0.18, 0.15, 0.007, d, k_v * d, k_v, 1.0, "test: linear pad")
+    clamp = ClampFigures("skl21", 0.0, 0.0, 0.0, 0.0, 0.0, 0.05, 0.0, 0.02, {}, 0.010)
+    P_clamp = 25e3  # constant toe forces (rate 0): the pad stays compressed all across (no lift-off)
+    setup = FasteningSetup(pad, 1.0, clamp, P_clamp, None, 1.0, rec)
+    load = load_resultant(40e3, math.radians(33.0), 0.015, setup.recipe)
+    out = summarize(solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load]), setup)
+    F = np.asarray(load.force_N)
+    seat = np.array([LOAD_REFERENCE_M[0], 0.0, FOOT_Z])
+    M = np.asarray(load.torque_Nm) + np.cross(np.asarray(LOAD_REFERENCE_M) - seat, F)
+    b = rec.number("rail_foot", "width_m")
+    y = 0.5 * b - rec.number("clamps", "toe_inset_m") + 0.010
+    A = np.array([[k_v + k_st, -k_st * y], [-k_st * y, k_v * b**2 / 12.0 + k_st * y**2]])
+    # w: the settlement after installation (the clearance c is the installed one)
+    w, theta = np.linalg.solve(A, [F[2] - k_st * c, M[0] + k_st * c * y])
+    f_stop = k_st * (theta * y - w - c)
+    w1 = 2.0 * P_clamp / k_v
+    assert f_stop > 0.0
+    assert out["element_forces"]["pad_points_lifted"] == 0
+    assert out["middle_bend_stop_contact"]["clamp_gauge.middle_bend_stop"]["closed"]
+    assert not out["middle_bend_stop_contact"]["clamp_field.middle_bend_stop"]["closed"]
+    # small-rotation hand calculation, theta ~ 3e-3 rad: second-order terms ~ theta / 2 of y theta
+    assert math.radians(out["rail_rotation_deg"]) == pytest.approx(theta, rel=3e-3)
+    assert out["rail_foot_vertical_mm"] == pytest.approx((w1 + w) * 1e3, rel=3e-3)
+    assert out["element_forces"]["middle_bend_stops_N"]["clamp_gauge.middle_bend_stop"] == pytest.approx(f_stop, rel=3e-3)
+    # exact statics: the pad carries the load's vertical component plus the stop force
+    f_stop_got = out["element_forces"]["middle_bend_stops_N"]["clamp_gauge.middle_bend_stop"]
+    assert out["element_forces"]["pad_resultant_N"] == pytest.approx(F[2] + 2.0 * P_clamp + f_stop_got, rel=1e-8)

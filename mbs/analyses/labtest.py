@@ -198,6 +198,11 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
                                               * max(forces["pad_resultant_N"], 0.0) * (1 - 1e-9))) if sh.stop > sh.start else False
     toes = parts["clamp_toes"]
     forces["clamp_toes_N"] = {names[i].split(".", 1)[1]: float(f[i]) for i in range(toes.start, toes.stop)}
+    st = parts.get("clamp_stops", slice(0, 0))
+    forces["middle_bend_stops_N"] = {names[i].split(".", 1)[1]: float(f[i]) for i in range(st.start, st.stop)}
+    stops = {names[i].split(".", 1)[1]: {"closed": bool(m[i] > sol.seats.g0[i]),
+                                         "gap_mm": float(max(sol.seats.g0[i] - m[i], 0.0) * 1e3)}
+             for i in range(st.start, st.stop)}
     tg = parts["clamp_tangential"]
     forces["clamp_tangential_N"] = {names[i].split(".", 1)[1]: float(f[i]) for i in range(tg.start, tg.stop)}
     contact: dict[str, Any] = {}
@@ -219,6 +224,7 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
         "rail_head_rotation_deg": float(math.degrees(roll_head)),
         "element_forces": forces,
         "guide_plate_contact": contact,
+        "middle_bend_stop_contact": stops,
     }
 
 
@@ -243,6 +249,10 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
             "clamp_vertical_rate_kN_mm": c.vertical_N_per_m / 1e6,
             "guide_plate_kN_mm": setup.guide_plate_N_per_m / 1e6 if setup.lateral_lumped_N_per_m is None else None,
             "pad_secant_kN_mm": setup.pad_secant_N_per_m() / 1e6, "pad_factor": setup.pad_factor,
+            "middle_bend_stop": bool(setup.recipe.data["clamps"].get("middle_bend_stop", False)),
+            "middle_bend_stop_clearance_mm": float(setup.recipe.data["clamps"][c.name].get("stop_clearance_m", 0.0)) * 1e3
+            if c.name in setup.recipe.clamp_names else None,
+            "middle_bend_stop_kN_mm": setup.recipe.number("clamps", "stop_stiffness_N_per_m") / 1e6,
             "sources": dict(c.sources),
         },
         "body_file": str(body),

@@ -7,7 +7,8 @@ torques at rail interfaces. Two static stages, as in the laboratory:
 
 1. the clamps are installed (their preloads ramped in, no load),
 2. the loads are ramped in on the installed fastening (the preloads in full; the friction
-   elements keep the slip of stage 1).
+   elements keep the slip of stage 1; the clamps' middle-bend stops open by their installed
+   clearance from the stage-1 position of the foot).
 """
 
 from __future__ import annotations
@@ -177,7 +178,14 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0)
     stage1 = System(base.groups, [seats, *others], base.constraints, np.zeros(3), "clamps installed")
     q1, it1 = _solve_stage(stage1, seats, K_other, q0, load_steps, tol)
-    seats.commit(stage1.marker_states(q1, v0))
+    ms1 = stage1.marker_states(q1, v0)
+    seats.commit(ms1)
+    # the middle-bend stops' clearances are those after installation: shift by the settlement
+    m1 = seats.measures(ms1)[0]
+    for p in parts:
+        sl = p.get("clamp_stops")
+        if sl is not None and sl.stop > sl.start:
+            seats.g0[sl] = seats.g0[sl] + m1[sl]
     seats.preload_scaled = False
     stage2 = System(base.groups, [seats, *others, *load_sets], base.constraints, np.zeros(3), "loaded")
     q2, it2 = _solve_stage(stage2, seats, K_other, q1, load_steps, tol) if load_sets else (q1, 0)

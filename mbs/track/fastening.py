@@ -14,6 +14,9 @@ of the pad). Every element is a row of one :class:`mbs.track.seat_forces.SeatFor
   as preloaded vertical springs (force ``F0 + k m``: the clamp's preload and its load-deflection rate
   at the nominal deflection, from the clamp analysis) and, toes stuck to the foot, as lateral and
   longitudinal springs (the clamp-stiffness analysis);
+- per clamp a **middle-bend anti-tilt stop**: a unilateral contact between the foot's top surface
+  under the middle bend's apex and the middle bend (held by the screw: a sleeper-side point), with
+  the installed clearance of the recipe (``[clamps.NAME] stop_clearance_m``) and a stiff contact;
 - the two **angle guide plates** as unilateral lateral springs after the initial gap (about 0.5 mm
   each side) at two points along the rail each;
 - or, instead of guide plates, pad shear and clamp lateral springs, the study's **lumped lateral
@@ -74,7 +77,8 @@ def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int
     """Append the elements of one rail seat (marker ia: sleeper, ib: rail-seat interface).
 
     Returns the element ranges of each part: ``pad``, ``pad_shear``, ``clamp_toes``,
-    ``clamp_lateral``, ``guide_plates`` or ``lateral_lumped``.
+    ``clamp_stops`` (the middle-bend anti-tilt stops, empty if switched off), ``clamp_tangential``,
+    ``guide_plates`` or ``lateral_lumped``.
     """
     r = setup.recipe
     b = r.number("rail_foot", "width_m")
@@ -120,6 +124,25 @@ def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int
         spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}", ia, ib, "z", -1.0, p, "linear",
                  k=0.5 * c.vertical_N_per_m, F0=0.5 * setup.preload_per_clamp_N, group=group)
     parts["clamp_toes"] = slice(n0, len(spec))
+
+    # middle-bend anti-tilt stops: one unilateral contact per clamp under the middle bend's apex
+    # (x = 0 between the toes), after the installed clearance (assembly.solve_rail_on_seats shifts
+    # g0 by the foot's settlement under the preload, so that c is the gap after installation)
+    n0 = len(spec)
+    if sides and bool(r.data["clamps"].get("middle_bend_stop", False)):
+        c_gap = float(r.data["clamps"][c.name]["stop_clearance_m"]) if c.name in r.clamp_names else 0.0
+        y_mb = y_toe + c.middle_bend_offset_m
+        if not 0.0 <= y_mb <= 0.5 * b:
+            raise InputError(f"clamp {c.name}: the middle bend's apex lies {y_mb * 1e3:.1f} mm from the rail axis, "
+                             f"not over the {b * 1e3:.0f} mm rail foot (clamp recipe corners toe / middle_bend)")
+        edge = r.number("rail_foot", "edge_thickness_m")
+        inset = r.number("clamps", "toe_inset_m")
+        z_mb = -(edge + (0.5 * b - y_mb) * (-z_toe - edge) / inset) if inset > 0.0 else z_toe
+        for side in sides:
+            tag = "gauge" if side < 0 else "field"
+            spec.add(f"{label}.clamp_{tag}.middle_bend_stop", ia, ib, "z", -1.0, (0.0, side * y_mb, z_mb), "gap",
+                     k=r.number("clamps", "stop_stiffness_N_per_m"), g0=c_gap, group=group)
+    parts["clamp_stops"] = slice(n0, len(spec))
     n0 = len(spec)
     for side, sx in toes if lumped is None else ():  # the lumped stiffness includes the clamps' share
         p = (sx * c.toe_half_spacing_m, side * y_toe, z_toe)

@@ -134,6 +134,9 @@ class ClampFigures:
         which the middle bend reaches the rail-foot plane (the clearance in the clamp recipe)
     toe_half_spacing_m : toes at +-this along the rail (clamp recipe, corner ``toe``)
     nominal_deflection_m, max_deflection_m; sources : where each figure came from
+    middle_bend_offset_m : lateral distance from the toe bearing point outwards (towards the foot
+        edge) to the apex of the middle bend (clamp recipe centre-line, corners ``toe`` and
+        ``middle_bend``): where the middle-bend anti-tilt stop touches the foot
     """
 
     name: str
@@ -146,10 +149,12 @@ class ClampFigures:
     nominal_deflection_m: float
     max_deflection_m: float
     sources: dict[str, str]
+    middle_bend_offset_m: float = 0.0
 
 
-def _clamp_geometry(recipe: FasteningRecipe, clamp: str) -> tuple[float, float]:
-    """(toe half spacing, middle-bend clearance above the foot plane) [m] from the clamp recipe."""
+def _clamp_geometry(recipe: FasteningRecipe, clamp: str) -> tuple[float, float, float]:
+    """(toe half spacing, middle-bend clearance above the foot plane, lateral offset toe -> middle
+    bend apex) [m] from the clamp recipe (clamp frame: y + away from the rail, z down)."""
     path = recipe.clamp_recipe_path(clamp)
     try:
         geo = tomllib.loads(path.read_text())["geometry"]
@@ -161,7 +166,7 @@ def _clamp_geometry(recipe: FasteningRecipe, clamp: str) -> tuple[float, float]:
     clearance = -float(mb[2]) - r  # clamp frame z down, 0 at the foot top under the toe
     if not clearance > 0.0:
         raise InputError(f"clamp recipe {path}: the middle bend does not clear the rail foot ({clearance:g} m)")
-    return abs(float(toe[0])), clearance
+    return abs(float(toe[0])), clearance, float(mb[1]) - float(toe[1])
 
 
 def _curve_rate(curve: list[dict[str, Any]], d_nom: float, where: str) -> tuple[float, np.ndarray, np.ndarray]:
@@ -184,7 +189,7 @@ def clamp_figures(recipe: FasteningRecipe, clamp: str, *, results_dir: Path | No
     False: the lateral / longitudinal stiffness analyses are not run and those figures are 0)."""
     if clamp not in recipe.clamp_names:
         raise InputError(f"unknown clamp {clamp!r}; valid clamps: {', '.join(recipe.clamp_names)}")
-    half, clearance = _clamp_geometry(recipe, clamp)
+    half, clearance, mb_offset = _clamp_geometry(recipe, clamp)
     rel = str(recipe.clamp_recipe_path(clamp).relative_to(REPO_ROOT))
     sources = _CLAMP_SOURCES + (rel,)
     pre, src_p = analysis_result(AnalysisRequest(("preload", "--clamp", clamp), f"{clamp}.preload.json",
@@ -210,7 +215,8 @@ def clamp_figures(recipe: FasteningRecipe, clamp: str, *, results_dir: Path | No
     for name, v in checks:
         if not v > 0.0:
             raise InputError(f"clamp {clamp}: the analysis gives a non-positive {name} ({v:g})")
-    return ClampFigures(clamp, P, rate, stiff["lateral"], stiff["longitudinal"], F_max, half, d_nom, clearance, src)
+    return ClampFigures(clamp, P, rate, stiff["lateral"], stiff["longitudinal"], F_max, half, d_nom, clearance, src,
+                        mb_offset)
 
 
 def guide_plate_stiffness(recipe: FasteningRecipe, *, results_dir: Path | None = None,

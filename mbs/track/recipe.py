@@ -40,6 +40,7 @@ BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
     ("clamps", "toe_height_m"): (0.0, 0.05),
     ("clamps", "toe_friction"): (0.0, 2.0),
     ("clamps", "per_rail_seat"): (0, 4),
+    ("clamps", "stop_stiffness_N_per_m"): (1e3, 1e12),
     ("sleeper", "elastic_vertical_N_per_m"): (1e3, 1e12),
     ("sleeper", "elastic_lateral_N_per_m"): (1e3, 1e12),
 }
@@ -114,6 +115,14 @@ def _validate(data: Mapping[str, Any], where: str) -> None:
         raise InputError(f"{where}: [pad] shear_law = {data['pad'].get('shear_law')!r}; valid: {', '.join(SHEAR_LAWS)}")
     if data["sleeper"].get("default") not in SLEEPERS:
         raise InputError(f"{where}: [sleeper] default = {data['sleeper'].get('default')!r}; valid: {', '.join(SLEEPERS)}")
+    if not isinstance(data["clamps"].get("middle_bend_stop"), bool):
+        raise InputError(f"{where}: [clamps] middle_bend_stop must be true or false")
+    for name, entry in data["clamps"].items():
+        if isinstance(entry, Mapping):
+            c = entry.get("stop_clearance_m")
+            if isinstance(c, bool) or not isinstance(c, (int, float)) or not (math.isfinite(c) and 0.0 <= c <= 0.03):
+                raise InputError(f"{where}: [clamps.{name}] stop_clearance_m = {c!r}: give the installed middle-bend "
+                                 "clearance above the rail foot, 0..0.03 m")
     if not isinstance(data["guide_plate"].get("reinforced"), bool):
         raise InputError(f"{where}: [guide_plate] reinforced must be true or false")
     lo, hi = data["lumped_lateral"]["min_N_per_m"], data["lumped_lateral"]["max_N_per_m"]
