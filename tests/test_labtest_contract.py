@@ -106,3 +106,35 @@ def test_clamp_figures_come_from_the_analysis_results(tmp_path, monkeypatch):
     (tmp_path / "preload-skl21.json").unlink()
     with pytest.raises(InputError, match="pipeline.py preload --clamp skl21"):
         clamp_figures(rec, "skl21", results_dir=tmp_path, need_stiffness=False)
+
+
+def _fake_stage(req, cache, target):
+    """Stands in for the clamp FE: counts its calls, takes a while, writes the result."""
+    import time
+
+    with open(cache / "calls.txt", "a") as fh:
+        fh.write("1\n")
+    time.sleep(0.5)
+    target.write_text('{"clamp_force_N": 1.0}')
+    return target
+
+
+def _worker(args):
+    from mbs.track import params
+
+    params._compute_stage = _fake_stage
+    return str(params._run_stage(*args))
+
+
+def test_component_cache_is_filled_once_by_parallel_workers(tmp_path):
+    """Two worker processes asking for the same missing analysis: one computes it, the other waits
+    on the cache's file lock and reads the result (no duplicate analysis)."""
+    import multiprocessing as mp
+
+    from mbs.track.params import AnalysisRequest
+
+    req = AnalysisRequest(("preload", "--clamp", "skl14"), "skl14.preload.json", "preload-skl14.json", ())
+    with mp.get_context("fork").Pool(2) as pool:
+        paths = pool.map(_worker, [(req, tmp_path), (req, tmp_path)])
+    assert paths[0] == paths[1]
+    assert (tmp_path / "calls.txt").read_text().count("1") == 1

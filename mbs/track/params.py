@@ -15,7 +15,8 @@ The multibody side never imports those analyses: a missing result is made by run
 a separate process (as flexible bodies are, mbs/scenario/body_files.py) and kept in the cache
 (``$MBS_COMPONENT_CACHE``, else ``~/.cache/cadfem-mbs/components``) under a name that hashes the
 stage arguments *and the source files the analysis depends on* (its recipe and modules), so an
-improved analysis or recipe is picked up by the next run. ``$MBS_COMPONENT_RESULTS`` (or
+improved analysis or recipe is picked up by the next run; an exclusive file lock (fcntl) per
+result makes parallel workers wait for one computation instead of repeating it. ``$MBS_COMPONENT_RESULTS`` (or
 ``results_dir``) instead names a folder of frozen result files ``<stage>-<clamp or variant>.json``
 (``preload-skl14.json``, ``clamp-stiffness-lateral-skl14.json``,
 ``clamp-stiffness-longitudinal-skl14.json``, ``guide-plate-plain.json``), e.g. for tests.
@@ -23,6 +24,7 @@ improved analysis or recipe is picked up by the next run. ``$MBS_COMPONENT_RESUL
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import os
@@ -84,6 +86,19 @@ def _run_stage(req: AnalysisRequest, cache: Path) -> Path:
     if target.is_file():
         return target
     cache.mkdir(parents=True, exist_ok=True)
+    # one process computes a result, the others wait for it (parallel sweep workers)
+    with open(cache / f".{target.stem}.lock", "a+") as lock:
+        fcntl.flock(lock.fileno(), fcntl.LOCK_EX)
+        try:
+            if target.is_file():  # made by another process while this one waited
+                return target
+            return _compute_stage(req, cache, target)
+        finally:
+            fcntl.flock(lock.fileno(), fcntl.LOCK_UN)
+
+
+def _compute_stage(req: AnalysisRequest, cache: Path, target: Path) -> Path:
+    """Run the stage into a temporary folder of the cache and move its result to ``target``."""
     with tempfile.TemporaryDirectory(dir=cache, prefix=".run-") as tmp:
         cmd = [sys.executable, "-c", _RUN_PIPELINE, *req.args, "--out", tmp]
         proc = subprocess.run(cmd, capture_output=True, text=True, check=False, cwd=REPO_ROOT)
