@@ -28,6 +28,7 @@ from cadfem.geometry.curves import Arc, Line
 from cadfem.mesh.extrude import (
     QUAD_METHODS,
     extrude_profile,
+    initialize_gmsh,
     profile_quad_method,
     signed_area,
 )
@@ -316,7 +317,7 @@ def test_deterministic_and_leaves_no_gmsh_state():
 
 
 def test_callers_gmsh_session_is_kept():
-    gmsh.initialize(readConfigFiles=False)
+    initialize_gmsh()
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.model.add("mine")
@@ -427,3 +428,29 @@ def test_rail_60e2_mesh():
     # the 16.5 mm web gets at least 3 elements through its thickness
     counts = [_web_crossings(mesh, z, 0.0165) for z in np.linspace(0.075, 0.115, 5) + 1.234e-4]
     assert min(counts) >= 3, counts
+
+
+@pytest.mark.skipif(not hasattr(__import__("signal"), "SIGPIPE"), reason="no SIGPIPE on this OS")
+def test_meshing_leaves_sigpipe_ignored() -> None:
+    # gmsh.initialize resets SIGPIPE to "terminate" at the C level; after meshing a write to a
+    # closed pipe must still raise BrokenPipeError instead of killing the process
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import os, sys\n"
+        "from cadfem.mesh.extrude import _gmsh_model\n"
+        "with _gmsh_model('probe', {}):\n"
+        "    pass\n"
+        "r, w = os.pipe()\n"
+        "os.close(r)\n"
+        "try:\n"
+        "    os.write(w, b'x')\n"
+        "except BrokenPipeError:\n"
+        "    sys.exit(0)\n"
+        "sys.exit(1)\n"
+    )
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    res = subprocess.run([sys.executable, "-c", code], check=False, cwd=root, capture_output=True, timeout=120)
+    assert res.returncode == 0, (res.returncode, res.stderr[-2000:])

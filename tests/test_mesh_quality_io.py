@@ -13,7 +13,7 @@ from cadfem.errors import InputError, MeshError
 from cadfem.fe.shape import HEX8_CORNERS, HEX20_EDGES, HEX20_NODES, shape_functions
 from cadfem.geometry.curves import Arc, Line
 from cadfem.mesh import quality
-from cadfem.mesh.extrude import GMSH_TO_VTK, extrude_profile
+from cadfem.mesh.extrude import GMSH_TO_VTK, extrude_profile, initialize_gmsh
 from cadfem.mesh.io import read_mesh, write_mesh, write_vtu
 from cadfem.mesh.model import HexMesh
 from cadfem.mesh.quality import check_quality, quality_report, scaled_jacobian
@@ -189,7 +189,7 @@ def test_round_trip_exact(mesh, suffix, tmp_path):
 def test_gmsh_reads_our_msh_in_its_own_order(mesh, tmp_path):
     path = write_mesh(mesh, tmp_path / "m.msh")
     gtype = 5 if mesh.element_type == "hexahedron" else 17
-    gmsh.initialize(readConfigFiles=False)
+    initialize_gmsh()
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.open(str(path))
@@ -206,7 +206,7 @@ def test_gmsh_reads_our_msh_in_its_own_order(mesh, tmp_path):
 def test_read_hex20_written_by_gmsh(tmp_path):
     """gmsh's own file (gmsh node order) comes back in VTK order: midpoints, positive volume."""
     path = tmp_path / "box.msh"
-    gmsh.initialize(readConfigFiles=False)
+    initialize_gmsh()
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("Mesh.SecondOrderIncomplete", 1)
@@ -236,7 +236,7 @@ def test_read_hex20_written_by_gmsh(tmp_path):
 def test_tetra_mesh_refused(tmp_path):
     """A tetrahedral mesh made and written by gmsh, and the same as .vtu."""
     msh = tmp_path / "tet.msh"
-    gmsh.initialize(readConfigFiles=False)
+    initialize_gmsh()
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.model.add("tet")

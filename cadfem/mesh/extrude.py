@@ -35,6 +35,7 @@ from __future__ import annotations
 import contextlib
 import itertools
 import math
+import signal
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -286,6 +287,20 @@ _METHODS_BY_NAME = {m.name: m for m in QUAD_METHODS}
 AUTO_ACCEPT = 0.3
 
 
+def initialize_gmsh() -> None:
+    """``gmsh.initialize`` without its side effect on SIGPIPE.
+
+    gmsh resets SIGPIPE to the default action (terminate) at the C level, behind Python's back
+    (Python ignores SIGPIPE and raises BrokenPipeError instead). Afterwards any write to a
+    closed pipe kills the process: ``pipeline.py run | head``, or a process pool whose worker
+    died. The handler Python had is put back.
+    """
+    previous = signal.getsignal(signal.SIGPIPE) if hasattr(signal, "SIGPIPE") else None
+    gmsh.initialize(readConfigFiles=False, interruptible=False)
+    if previous is not None:
+        signal.signal(signal.SIGPIPE, previous)
+
+
 @contextlib.contextmanager
 def _gmsh_model(name: str, options: Mapping[str, float]) -> Iterator[None]:
     """A clean gmsh model with ``options`` set; leaves no gmsh state behind.
@@ -295,7 +310,7 @@ def _gmsh_model(name: str, options: Mapping[str, float]) -> Iterator[None]:
     """
     own = not gmsh.isInitialized()
     if own:
-        gmsh.initialize(readConfigFiles=False, interruptible=False)
+        initialize_gmsh()
     try:
         saved = {} if own else {k: gmsh.option.getNumber(k) for k in options}
         previous = None if own else gmsh.model.getCurrent()
