@@ -7,15 +7,15 @@ import json
 import math
 
 import pytest
-from test_labtest_common import coarse_lab_body, frozen_components  # noqa: F401  (fixtures)
+from test_labtest_common import coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
 
 from cadfem.errors import InputError
 
 
-def test_sweep_case_flat_outputs(coarse_lab_body, monkeypatch):  # noqa: F811
+def test_sweep_case_flat_outputs(fake_lab_body, monkeypatch):  # noqa: F811
     from mbs.analyses import labtest
 
-    monkeypatch.setattr(labtest, "lab_rail_body", lambda cache=None, **kw: coarse_lab_body)
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
     params = {"category": "C", "clamp": "skl21", "pad": "zw1000", "lateral-stiffness-kN-mm": "70",
               "preload-kN": "14", "pad-factor": "1.0"}
     summary = labtest.run_labtest(labtest.input_from_options(params))
@@ -38,11 +38,11 @@ def test_sweep_case_flat_outputs(coarse_lab_body, monkeypatch):  # noqa: F811
     assert out["rail_head_lateral_mm"] > out["rail_foot_lateral_mm"] > 0.0
 
 
-def test_cli_writes_contract_json(coarse_lab_body, monkeypatch, tmp_path):  # noqa: F811
+def test_cli_writes_contract_json(fake_lab_body, monkeypatch, tmp_path):  # noqa: F811
     import pipeline
     from mbs.analyses import labtest
 
-    monkeypatch.setattr(labtest, "lab_rail_body", lambda cache=None, **kw: coarse_lab_body)
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
     rc = pipeline.main(["labtest", "--category", "D", "--clamp", "skl14", "--pad", "zw700", "--out", str(tmp_path)])
     assert rc == 0
     data = json.loads((tmp_path / "labtest-D-skl14-zw700.json").read_text())

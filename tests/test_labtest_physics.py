@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from test_labtest_common import COARSE, coarse_lab_body, frozen_components  # noqa: F401  (fixtures)
+from test_labtest_common import COARSE, coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
 
 from cadfem.data.rail_pads import RailPad
 from mbs.analyses.labtest import (
@@ -151,3 +151,24 @@ def test_middle_bend_stop_closes_as_a_spring_on_the_rigid_foot(coarse_lab_body):
     # exact statics: the pad carries the load's vertical component plus the stop force
     f_stop_got = out["element_forces"]["middle_bend_stops_N"]["clamp_gauge.middle_bend_stop"]
     assert out["element_forces"]["pad_resultant_N"] == pytest.approx(F[2] + 2.0 * P_clamp + f_stop_got, rel=1e-8)
+
+
+def test_flexible_foot_strips_balance_and_add_flange_bending(fake_lab_body, monkeypatch):  # noqa: F811
+    """The foot as 4 strips (the default): the pad's total force equals the load's vertical component
+    plus the clamp toe and middle-bend stop forces (exact statics), and the flange's own bending
+    makes the head move more than on the rigid (rbe2) foot underside."""
+    from mbs.analyses import labtest
+
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
+    inp = labtest.LabTestInput("C", "skl14", "zw687", 70e6)
+    out = {sup: labtest.run_labtest(inp, recipe=load_fastening_recipe(overrides={"rail_foot.labtest_support": sup}))
+           for sup in ("strips", "rbe2")}
+    for sup, o in out.items():
+        assert o["fastening"]["foot_support"] == sup
+        ef = o["element_forces"]
+        V = o["load"]["vertical_kN"] * 1e3
+        assert ef["pad_resultant_N"] == pytest.approx(V + sum(ef["clamp_toes_N"].values())
+                                                      + sum(ef["middle_bend_stops_N"].values()), rel=1e-6)
+        # the lumped spring carries the load's lateral component
+        assert ef["lateral_lumped_N"] == pytest.approx(o["load"]["lateral_kN"] * 1e3, rel=1e-6)
+    assert out["strips"]["rail_head_lateral_mm"] > out["rbe2"]["rail_head_lateral_mm"]

@@ -15,7 +15,7 @@ import itertools
 import math
 
 import pytest
-from test_labtest_common import coarse_lab_body, frozen_components  # noqa: F401  (fixtures)
+from test_labtest_common import coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
 
 from mbs.track.data.study_tables import (
     PADS,
@@ -28,10 +28,10 @@ from mbs.track.data.study_tables import (
 
 
 @pytest.fixture()
-def case(coarse_lab_body, monkeypatch):  # noqa: F811
+def case(fake_lab_body, monkeypatch):  # noqa: F811
     from mbs.analyses import labtest
 
-    monkeypatch.setattr(labtest, "lab_rail_body", lambda cache=None, **kw: coarse_lab_body)
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
 
     def run(**params: str) -> dict[str, float]:
         return labtest.sweep_case({k.replace("_", "-"): v for k, v in params.items()})

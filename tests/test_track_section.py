@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from test_labtest_common import coarse_lab_body, frozen_components  # noqa: F401  (fixtures)
+from test_labtest_common import coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
 
 from cadfem.errors import InputError
 
@@ -42,12 +42,12 @@ def test_wheel_loads_are_carried_by_the_seats(short_track_body):
     assert out["loads"]["L_kN"] == c["L_kN"]
 
 
-def test_track_head_displacement_below_the_lab_test(short_track_body, coarse_lab_body, monkeypatch):  # noqa: F811
+def test_track_head_displacement_below_the_lab_test(short_track_body, fake_lab_body, monkeypatch):  # noqa: F811
     """The study's finding (Tables 19, 21): the rail head moves less in the track than in the lab
     test of the same category, clamp and pad."""
     from mbs.analyses import labtest, track_section
 
-    monkeypatch.setattr(labtest, "lab_rail_body", lambda cache=None, **kw: coarse_lab_body)
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
     monkeypatch.setattr(track_section, "long_rail_body", lambda cache=None, **kw: short_track_body)
     for scen in ("typical-C", "limit-C"):
         r = track_section.lab_vs_track(scen, "skl21", "zw700", lateral_stiffness_N_per_m=LUMPED)

@@ -47,6 +47,11 @@ SEAT_INTERFACE = "seat"
 LOAD_INTERFACE = "load"
 #: reference point of the load patch in the rail frame [m] (rail_labtest.toml, interfaces.points.load)
 LOAD_REFERENCE_M = (0.3, 0.0, 0.0)
+#: the flexible-foot rail body: the foot underside as 4 strips (rail_labtest.toml, interface set labtest_strips)
+STRIP_BODY_ARGS = ("--interfaces", "labtest_strips")
+STRIP_INTERFACES = ("strip_1", "strip_2", "strip_3", "strip_4")
+#: how the rail seat acts on the foot: "strips" (the flange bends) or "rbe2" (a rigid foot underside)
+SUPPORTS = ("strips", "rbe2")
 #: accepted ranges of the numeric options (SI)
 PAD_FACTOR_RANGE = (0.05, 20.0)
 
@@ -151,6 +156,14 @@ def make_setup(inp: LabTestInput, recipe: FasteningRecipe | None = None, *, resu
                            results_dir=results_dir, cache_dir=cache_dir)
 
 
+def lab_support(recipe: FasteningRecipe) -> str:
+    """The lab test's rail-seat support of the foot: fastening.toml ``[rail_foot] labtest_support``."""
+    v = str(recipe.data["rail_foot"].get("labtest_support", "rbe2"))
+    if v not in SUPPORTS:
+        raise InputError(f"{recipe.path}: [rail_foot] labtest_support = {v!r}; valid: {', '.join(SUPPORTS)}")
+    return v
+
+
 def load_case(category: str, column: str, setup: FasteningSetup) -> tuple[float, float, float]:
     """(P [N], alpha [rad], X [m]) of Table 13 for the category and P column."""
     case = EN13481_2_LOAD_CASES[category]
@@ -176,8 +189,11 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
     gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m") - load_ref[2])
     d_head = sol.point_displacement(f"rail.{load_marker}", gauge)
     d_head_pre = sol.point_displacement(f"rail.{load_marker}", gauge, q=sol.q_pre)
-    d_foot = sol.point_displacement(f"rail.{seat}", (0.0, 0.0, 0.0))
-    roll = sol.roll(f"rail.{seat}")
+    if sol.strips and sol.strips[seat_index] is not None:  # flexible foot: mean over its strips
+        d_foot, roll = sol.foot_motion(seat_index)
+    else:
+        d_foot = sol.point_displacement(f"rail.{seat}", (0.0, 0.0, 0.0))
+        roll = sol.roll(f"rail.{seat}")
     roll_head = sol.roll(f"rail.{load_marker}")
     f, m = sol.element_outputs()
     names = sol.seats.names
@@ -187,7 +203,7 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
     off = sol.seats.offset[pad]
     forces["pad_resultant_N"] = float(f[pad].sum())
     # the moment the pad pressure resists about the seat x axis (equal to the load roll moment)
-    forces["pad_moment_about_x_Nm"] = float((f[pad] * off[:, 1]).sum())
+    forces["pad_moment_about_x_Nm"] = float((f[pad] * np.asarray(parts.get("pad_y_m", off[:, 1]))).sum())
     forces["pad_points_lifted"] = int(np.count_nonzero(f[pad] <= 0.0))
     forces["pad_min_deflection_mm"] = float((m[pad] + sol.seats.d0[pad]).min() * 1e3)
     forces["pad_max_deflection_mm"] = float((m[pad] + sol.seats.d0[pad]).max() * 1e3)
@@ -234,8 +250,13 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
     """Solve one virtual lab test; returns the JSON-ready summary (SI inside, mm / kN / deg keys)."""
     setup = make_setup(inp, recipe, results_dir=results_dir, cache_dir=cache_dir)
     P, alpha, X = load_case(inp.category, inp.load_column, setup)
-    body = body_file if body_file is not None else lab_rail_body(body_cache)
-    sol = solve_rail_on_seats(body, [SEAT_INTERFACE], setup, [load_resultant(P, alpha, X, setup.recipe)])
+    support = lab_support(setup.recipe)
+    if body_file is not None:
+        body = body_file
+    else:
+        body = lab_rail_body(body_cache, extra=STRIP_BODY_ARGS) if support == "strips" else lab_rail_body(body_cache)
+    sol = solve_rail_on_seats(body, [SEAT_INTERFACE], setup, [load_resultant(P, alpha, X, setup.recipe)],
+                              seat_strips=[STRIP_INTERFACES] if support == "strips" else None)
     out = summarize(sol, setup)
     c = setup.clamp
     out.update({
@@ -244,6 +265,7 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
                  "lateral_kN": P * math.sin(alpha) / 1e3, "vertical_kN": P * math.cos(alpha) / 1e3},
         "fastening": {
             "lateral_model": "lumped" if setup.lateral_lumped_N_per_m is not None else "guide plates + pad shear + clamps",
+            "foot_support": support,
             "lateral_stiffness_kN_mm": None if setup.lateral_lumped_N_per_m is None else setup.lateral_lumped_N_per_m / 1e6,
             "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3,
             "clamp_vertical_rate_kN_mm": c.vertical_N_per_m / 1e6,

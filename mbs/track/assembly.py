@@ -26,7 +26,7 @@ from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.static import static_equilibrium
 from mbs.scenario.build import scenario_from_dict
 from mbs.system.system import System
-from mbs.track.fastening import FasteningSetup, add_rail_seat
+from mbs.track.fastening import FasteningSetup, FootStrips, add_rail_seat
 from mbs.track.seat_forces import SeatElementSpec, SeatForces
 
 
@@ -44,6 +44,7 @@ class SolvedRail:
     """The static solution: system, coordinates before (q_pre, clamps installed) and after the load (q).
 
     seats : the seat force set; parts : per seat, element ranges by part (fastening.add_rail_seat)
+    strips : per seat, its foot strips (None: the rbe2 seat interface)
     """
 
     system: System
@@ -51,8 +52,9 @@ class SolvedRail:
     q_pre: np.ndarray
     q: np.ndarray
     seats: SeatForces
-    parts: tuple[dict[str, slice], ...]
+    parts: tuple[dict[str, Any], ...]
     iterations: int
+    strips: tuple[FootStrips | None, ...] = ()
 
     def markers(self, q: np.ndarray | None = None) -> MarkerStates:
         qq = self.q if q is None else q
@@ -71,6 +73,21 @@ class SolvedRail:
         """Rotation of a marker about the rail axis x [rad] (+ turns the head towards +y)."""
         A = self.markers(q).axes[self.system.marker_index[marker]]
         return float(np.arctan2(A[2, 1], A[1, 1]))
+
+    def foot_motion(self, seat: int, q: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+        """(displacement (3,) [m], roll [rad]) of the foot underside of seat ``seat`` over its strips:
+        the mean of the strip references' displacements and the least-squares slope of their
+        vertical displacements w across the foot, roll = sum (y - y_m) w / sum (y - y_m)^2 (+ turns
+        the head towards +y, z down)."""
+        st = self.strips[seat] if seat < len(self.strips) else None
+        if st is None:
+            raise InputError(f"rail seat {seat}: no foot strips (an rbe2 seat: use its interface marker)")
+        now, ref = self.markers(q), self.markers(self.q0)
+        idx = np.asarray(st.markers)
+        d = now.pos[idx] - ref.pos[idx]
+        y = np.asarray(st.y_ref_m)
+        yc = y - y.mean()
+        return d.mean(axis=0), float(np.sum(yc * d[:, 2]) / np.sum(yc**2))
 
     def element_outputs(self, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(force [N], measure [m]) of every seat element at q."""
@@ -129,15 +146,22 @@ def _solve_stage(system: System, seats: SeatForces, K_other: np.ndarray, q: np.n
 
 def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: FasteningSetup,
                         loads: Sequence[RailLoad], *, load_steps: int = 4, tol: float = 1e-9,
-                        supports: Sequence[str] | None = None, extra: Mapping[str, Any] | None = None) -> SolvedRail:
+                        supports: Sequence[str] | None = None, extra: Mapping[str, Any] | None = None,
+                        seat_strips: Sequence[Sequence[str]] | None = None) -> SolvedRail:
     """Static equilibrium of the rail in ``body_file`` on rail seats at ``seat_interfaces`` under ``loads``.
 
     supports : the sleeper-side marker of every seat (e.g. ``"sleeper_3.seat"``); default a ground
         marker at the seat's initial frame (a rigid sleeper)
     extra : scenario tables merged in (``bodies``, ``ground.markers``, ``forces``): sleepers, ballast
+    seat_strips : per seat, the names of its foot-strip interfaces from the gauge side (y < 0) to the
+        field side (the foot flange free to bend, fastening.FootStrips); the seat_interfaces are
+        then only labels. None: every seat element on the seat interface (rbe2, a rigid foot).
     """
+    if seat_strips is not None and len(seat_strips) != len(seat_interfaces):
+        raise InputError(f"{len(seat_strips)} strip lists for {len(seat_interfaces)} rail seats")
+    anchor = [name if seat_strips is None else seat_strips[i][0] for i, name in enumerate(seat_interfaces)]
     markers: dict[str, Any] = {} if supports is not None else {
-        f"seat_{i}": {"at": f"rail.{name}"} for i, name in enumerate(seat_interfaces)}
+        f"seat_{i}": {"at": f"rail.{name}"} for i, name in enumerate(anchor)}
     data: dict[str, Any] = {
         "scenario": {"name": "rail_on_seats"},
         "bodies": {"rail": {"type": "flexible_ground", "file": str(body_file)}},
@@ -156,17 +180,30 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     base = scn.system
     spec = SeatElementSpec()
     parts = []
+    strips_all: list[FootStrips | None] = []
+    q0, v0 = base.initial_state()
+    ms0 = base.marker_states(q0, v0)
+    b = setup.recipe.number("rail_foot", "width_m")
     for i, name in enumerate(seat_interfaces):
         a = f"ground.seat_{i}" if supports is None else supports[i]
         if a not in base.marker_index:
             raise InputError(f"rail seat {name}: no support marker {a!r}")
-        try:
-            ia, ib = base.marker_index[a], base.marker_index[f"rail.{name}"]
-        except KeyError:
-            raise InputError(f"{body_file}: the rail body has no interface {name!r}") from None
-        parts.append(add_rail_seat(spec, setup, ia, ib, i, label=name))
-    q0, v0 = base.initial_state()
-    ms0 = base.marker_states(q0, v0)
+        names = [anchor[i]] if seat_strips is None else list(seat_strips[i])
+        missing = [n for n in names if f"rail.{n}" not in base.marker_index]
+        if missing:
+            raise InputError(f"{body_file}: the rail body has no interface {', '.join(map(repr, missing))}")
+        ia, ib = base.marker_index[a], base.marker_index[f"rail.{names[0]}"]
+        strips = None
+        if seat_strips is not None:
+            idx = [base.marker_index[f"rail.{n}"] for n in names]
+            y_ref = np.array([ms0.pos[k][1] for k in idx])
+            if len(idx) < 2 or np.any(np.diff(y_ref) <= 0.0):
+                raise InputError(f"rail seat {name}: give >= 2 foot strips ordered from y < 0 to y > 0 "
+                                 f"(reference y: {', '.join(f'{v * 1e3:.1f}' for v in y_ref)} mm)")
+            edges = np.concatenate([[-0.5 * b], 0.5 * (y_ref[1:] + y_ref[:-1]), [0.5 * b]])
+            strips = FootStrips(tuple(idx), tuple(float(v) for v in y_ref), tuple(float(v) for v in edges))
+        strips_all.append(strips)
+        parts.append(add_rail_seat(spec, setup, ia, ib, i, label=name, strips=strips))
     seats = SeatForces(spec, setup.pad_table(), np.zeros(len(spec)), ())
     seats.m0 = seats.raw_measures(ms0)[0].copy()
     load_sets = [fs for fs in base.force_sets if fs.kind == "load"]
@@ -189,4 +226,4 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     seats.preload_scaled = False
     stage2 = System(base.groups, [seats, *others, *load_sets], base.constraints, np.zeros(3), "loaded")
     q2, it2 = _solve_stage(stage2, seats, K_other, q1, load_steps, tol) if load_sets else (q1, 0)
-    return SolvedRail(stage2, q0, q1, q2, seats, tuple(parts), it1 + it2)
+    return SolvedRail(stage2, q0, q1, q2, seats, tuple(parts), it1 + it2, tuple(strips_all))

@@ -26,6 +26,7 @@ of the pad). Every element is a row of one :class:`mbs.track.seat_forces.SeatFor
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -72,16 +73,46 @@ def _gauss(n: int) -> tuple[np.ndarray, np.ndarray]:
     return 0.5 * x, 0.5 * w
 
 
+@dataclass(frozen=True)
+class FootStrips:
+    """The rail seat as strips of the foot underside across its width (the flange free to bend).
+
+    markers : (n,) marker index of each strip's rbe3 interface, gauge side (y < 0) first
+    y_ref_m : (n,) lateral position of each strip's reference point (rail frame) [m]
+    y_edges_m : (n + 1,) lateral strip boundaries [m], increasing
+    """
+
+    markers: tuple[int, ...]
+    y_ref_m: tuple[float, ...]
+    y_edges_m: tuple[float, ...]
+
+    def locate(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(marker index (N,), offset from the strip reference (N,) [m]) of lateral positions y (N,) [m]."""
+        yy = np.asarray(y, dtype=np.float64)
+        i = np.clip(np.searchsorted(np.asarray(self.y_edges_m), yy, side="right") - 1, 0, len(self.markers) - 1)
+        return np.asarray(self.markers)[i], yy - np.asarray(self.y_ref_m)[i]
+
+
 def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int, group: int,
-                  label: str = "seat") -> dict[str, slice]:
+                  label: str = "seat", strips: FootStrips | None = None) -> dict[str, Any]:
     """Append the elements of one rail seat (marker ia: sleeper, ib: rail-seat interface).
 
+    strips : the foot underside as strips (each element on the strip under it, its offset from that
+        strip's reference); None: every element on the one (rbe2) interface ib.
     Returns the element ranges of each part: ``pad``, ``pad_shear``, ``clamp_toes``,
     ``clamp_stops`` (the middle-bend anti-tilt stops, empty if switched off), ``clamp_tangential``,
-    ``guide_plates`` or ``lateral_lumped``.
+    ``guide_plates`` or ``lateral_lumped``; and ``pad_y_m`` (the pad points' lateral positions [m]).
     """
     r = setup.recipe
     b = r.number("rail_foot", "width_m")
+
+    def at(p: tuple[float, float, float] | np.ndarray) -> tuple[int, tuple[float, float, float]]:
+        """(marker, offset on it) of a point p (3,) given from the seat reference."""
+        if strips is None:
+            return ib, (float(p[0]), float(p[1]), float(p[2]))
+        m, dy = strips.locate(np.array([p[1]]))
+        return int(m[0]), (float(p[0]), float(dy[0]), float(p[2]))
+
     l_pad = setup.pad.length_m
     parts: dict[str, slice] = {}
 
@@ -94,8 +125,9 @@ def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int
     w = W.ravel()
     n0 = len(spec)
     for i, (p, wi) in enumerate(zip(pts, w)):
-        spec.add(f"{label}.pad[{i}]", ia, ib, "z", +1.0, p, "pad", w=float(wi), group=group)
+        spec.add(f"{label}.pad[{i}]", ia, at(p)[0], "z", +1.0, at(p)[1], "pad", w=float(wi), group=group)
     parts["pad"] = slice(n0, len(spec))
+    parts["pad_y_m"] = pts[:, 1].copy()
     k_shear = r.number("pad", "shear_ratio") * setup.pad_secant_N_per_m()
     mu = r.number("pad", "friction")
     law = "friction" if r.data["pad"].get("shear_law", "friction") == "friction" else "linear"
@@ -103,7 +135,7 @@ def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int
     n0 = len(spec)
     for axis in ("x", "y") if lumped is None else ("x",):
         for i, (p, wi) in enumerate(zip(pts, w)):
-            spec.add(f"{label}.pad_shear_{axis}[{i}]", ia, ib, axis, +1.0, p, law, k=k_shear * float(wi),
+            spec.add(f"{label}.pad_shear_{axis}[{i}]", ia, at(p)[0], axis, +1.0, at(p)[1], law, k=k_shear * float(wi),
                      w=float(wi), mu=mu, group=group)
     parts["pad_shear"] = slice(n0, len(spec))
 
@@ -121,7 +153,7 @@ def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int
         p = (sx * c.toe_half_spacing_m, side * y_toe, z_toe)
         tag = "gauge" if side < 0 else "field"
         # sign -1: the measure is the foot's upward motion, so f = F0 + k m pushes the foot down
-        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}", ia, ib, "z", -1.0, p, "linear",
+        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}", ia, at(p)[0], "z", -1.0, at(p)[1], "linear",
                  k=0.5 * c.vertical_N_per_m, F0=0.5 * setup.preload_per_clamp_N, group=group)
     parts["clamp_toes"] = slice(n0, len(spec))
 
@@ -140,16 +172,17 @@ def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int
         z_mb = -(edge + (0.5 * b - y_mb) * (-z_toe - edge) / inset) if inset > 0.0 else z_toe
         for side in sides:
             tag = "gauge" if side < 0 else "field"
-            spec.add(f"{label}.clamp_{tag}.middle_bend_stop", ia, ib, "z", -1.0, (0.0, side * y_mb, z_mb), "gap",
+            p = (0.0, side * y_mb, z_mb)
+            spec.add(f"{label}.clamp_{tag}.middle_bend_stop", ia, at(p)[0], "z", -1.0, at(p)[1], "gap",
                      k=r.number("clamps", "stop_stiffness_N_per_m"), g0=c_gap, group=group)
     parts["clamp_stops"] = slice(n0, len(spec))
     n0 = len(spec)
     for side, sx in toes if lumped is None else ():  # the lumped stiffness includes the clamps' share
         p = (sx * c.toe_half_spacing_m, side * y_toe, z_toe)
         tag = "gauge" if side < 0 else "field"
-        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}.x", ia, ib, "x", +1.0, p, "linear",
+        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}.x", ia, at(p)[0], "x", +1.0, at(p)[1], "linear",
                  k=0.5 * c.longitudinal_N_per_m, group=group)
-        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}.y", ia, ib, "y", +1.0, p, "linear",
+        spec.add(f"{label}.clamp_{tag}.toe{'+' if sx > 0 else '-'}.y", ia, at(p)[0], "y", +1.0, at(p)[1], "linear",
                  k=0.5 * c.lateral_N_per_m, group=group)
     parts["clamp_tangential"] = slice(n0, len(spec))
 
@@ -162,12 +195,19 @@ def add_rail_seat(spec: SeatElementSpec, setup: FasteningSetup, ia: int, ib: int
         for side in (-1.0, 1.0):
             tag = "gauge" if side < 0 else "field"
             for s in (-1.0, 1.0):
-                spec.add(f"{label}.guide_plate_{tag}{'+' if s > 0 else '-'}", ia, ib, "y", side,
-                         (s * sx, side * 0.5 * b, h), "gap", k=0.5 * setup.guide_plate_N_per_m, g0=gap, group=group)
+                p = (s * sx, side * 0.5 * b, h)
+                spec.add(f"{label}.guide_plate_{tag}{'+' if s > 0 else '-'}", ia, at(p)[0], "y", side,
+                         at(p)[1], "gap", k=0.5 * setup.guide_plate_N_per_m, g0=gap, group=group)
         parts["guide_plates"] = slice(n0, len(spec))
     else:
         if not lumped > 0.0:
             raise InputError(f"lateral fastening stiffness must be positive, got {lumped:g} N/m")
-        spec.add(f"{label}.lateral_lumped", ia, ib, "y", +1.0, (0.0, 0.0, h), "linear", k=lumped, group=group)
+        if strips is None:
+            spec.add(f"{label}.lateral_lumped", ia, ib, "y", +1.0, (0.0, 0.0, h), "linear", k=lumped, group=group)
+        else:  # shared by the strips in proportion to their widths, at their references
+            widths = np.diff(np.asarray(strips.y_edges_m))
+            for i, (m, wi) in enumerate(zip(strips.markers, widths / widths.sum())):
+                spec.add(f"{label}.lateral_lumped[{i}]", ia, m, "y", +1.0, (0.0, 0.0, h), "linear",
+                         k=lumped * float(wi), group=group)
         parts["lateral_lumped"] = slice(n0, len(spec))
     return parts
