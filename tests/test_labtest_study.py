@@ -3,10 +3,11 @@ lumped lateral fastening stiffness 70 kN/mm as in the study, clamp figures from 
 component results, coarse rail body.
 
 What this model reproduces and what it does not (docs/fastening.md, "Comparison with the study"):
-the rail foot displacements of Table 15 and the lateral-stiffness trend of Table 23 follow from
-statics and hold; the pad and clamp orderings hold; the head displacements on the soft pads do
-not: the roll moment of the EN 13481-2 load on a foot resting on the pad makes the rail roll
-about 4x more than the study reports (the strict xfail tests below record it).
+the rail foot displacements of Table 15 (within 0.15 mm) and the lateral-stiffness trend of
+Table 23 follow from statics and hold; the pad and clamp orderings hold; the head displacements on
+the soft pads do not: even with the clamps' middle-bend stops and the flexible foot the roll moment
+of the EN 13481-2 load makes the rail roll about 3.4x more than the study reports (the strict
+xfail tests below record the measured figures).
 """
 
 from __future__ import annotations
@@ -42,16 +43,15 @@ LUMPED = {"lateral_stiffness_kN_mm": "70"}
 
 
 def test_table15_foot_displacements(case):
-    """Every given cell of Table 15 within 0.15 mm (Skl 14 and Skl 21: the clamps with frozen results)."""
+    """Every given cell of Table 15 within the issue's 0.15 mm (every clamp: the lumped lateral
+    model needs the preload results only)."""
     worst = 0.0
     for (cat, clamp), cells in TABLE15_FOOT_MM.items():
-        if clamp == "skl28":
-            continue
         for pad, ref in zip(PADS, cells):
             if ref is not None:
                 got = case(category=cat, clamp=clamp, pad=pad.lower(), **LUMPED)["rail_foot_lateral_mm"]
                 worst = max(worst, abs(got - ref))
-    assert worst <= 0.17  # measured 0.16 (Cat C, Skl 14, Zw 700: 0.43 vs 0.51)
+    assert worst <= 0.15
 
 
 def test_orderings_of_pads_and_clamps(case):
@@ -66,7 +66,9 @@ def test_orderings_of_pads_and_clamps(case):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="head displacement on the soft pads 2.5-3.5x the study's (rail roll)")
+@pytest.mark.xfail(strict=True, reason="rail roll on the soft pads: head Zw 700 C 4.3-4.4 mm (study 1.7-1.8), Zw 1000 C "
+                   "6.1-6.4 (2.1-2.3), Zw 687 C 1.31-1.45 (1.7); largest deviation 4.0 mm (with the middle-bend stop "
+                   "and the flexible foot)")
 def test_table14_head_displacements_within_0p3_mm(case):
     for (cat, clamp), cells in TABLE14_HEAD_MM.items():
         for pad, ref in zip(PADS, cells):
@@ -75,7 +77,8 @@ def test_table14_head_displacements_within_0p3_mm(case):
                 assert got == pytest.approx(ref, abs=0.3), (cat, clamp, pad)
 
 
-@pytest.mark.xfail(strict=True, reason="E's load (X = 75 mm) rolls the rail less than C's in this model")
+@pytest.mark.xfail(strict=True, reason="E's load (X = 75 mm) rolls the rail less than C's in this model: Skl 21 "
+                   "Zw 687 E 1.00 < C 1.35 mm (> D 0.76)")
 def test_category_ordering_e_c_d(case):
     for pad in ("zw687", "zw700"):
         h = {c: case(category=c, clamp="skl21", pad=pad, **LUMPED)["rail_head_lateral_mm"] for c in "CDE"}
@@ -127,7 +130,8 @@ def test_table24_softer_pad_more_roll(case):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="rail roll about 4x the study's on Zw 1000 (head 7-9 mm vs 2.1-3.8 mm)")
+@pytest.mark.xfail(strict=True, reason="rail roll about 3.4x the study's on Zw 1000: head 6.1-9.1 mm (study 2.1-3.8), "
+                   "roll 1.98-3.11 deg (0.52-0.70)")
 def test_tables22_to_24_absolute_values(case):
     for key, opt, fixed, table in (("preload_kN", "preload_kN", LUMPED, TABLE22_PRELOAD),
                                    ("lateral_stiffness_kN_mm", "lateral_stiffness_kN_mm", {"preload_kN": "18"},
