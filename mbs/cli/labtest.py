@@ -79,13 +79,22 @@ def handler(args: argparse.Namespace) -> int:
     return 0
 
 
-def example_case(out: Path) -> StageReport:
-    """One lab-test case (C, Skl 14, Zw 687, 70 kN/mm); not in `run` (the clamp analysis it needs takes minutes cold)."""
-    from mbs.analyses.labtest import input_from_options, run_labtest
+def run_default(out: Path) -> StageReport:
+    """Category C, Skl 14 on Zw 687 and Zw 700 with the lumped 70 kN/mm, beside Tables 14 and 15.
 
-    s = run_labtest(input_from_options({"category": "C", "clamp": "skl14", "pad": "zw687",
-                                        "lateral-stiffness-kN-mm": "70"}))
-    path = write_result(s, out)
-    rows = [("rail head lateral [mm]", f"{s['rail_head_lateral_mm']:.3f}"),
-            ("rail foot lateral [mm]", f"{s['rail_foot_lateral_mm']:.3f}")]
-    return StageReport("labtest C skl14 zw687", [path], rows, ok=s["rail_head_lateral_mm"] > 0.0)
+    On a cold cache this runs the Skl 14 preload analysis first (minutes); later runs reuse it.
+    """
+    from mbs.analyses.labtest import input_from_options, run_labtest
+    from mbs.track.data.study_tables import TABLE14_HEAD_MM, TABLE15_FOOT_MM
+
+    paths, rows, ok = [], [], True
+    for i, pad in enumerate(("zw687", "zw700")):
+        s = run_labtest(input_from_options({"category": "C", "clamp": "skl14", "pad": pad,
+                                            "lateral-stiffness-kN-mm": "70"}))
+        paths.append(write_result(s, out))
+        head, foot = TABLE14_HEAD_MM[("C", "skl14")][i], TABLE15_FOOT_MM[("C", "skl14")][i]
+        label = f"C Skl 14 {pad.replace('zw', 'Zw ')} 70 kN/mm"
+        rows += [(f"{label}: rail head lateral [mm]", f"{s['rail_head_lateral_mm']:.2f} (study {head:g})"),
+                 (f"{label}: rail foot lateral [mm]", f"{s['rail_foot_lateral_mm']:.2f} (study {foot:g})")]
+        ok = ok and s["rail_head_lateral_mm"] > 0.0
+    return StageReport(NAME, paths, rows, ok=ok)
