@@ -25,13 +25,13 @@ import math
 import numpy as np
 
 from cadfem.errors import InputError
-from mbs.contact._jit import njit
 from mbs.contact.creep import MODELS, ContactMaterial
 from mbs.contact.fastsim import DEFAULT_NX, DEFAULT_NY, fastsim_jit
 from mbs.contact.hertz import hertz_from_penetration
 from mbs.contact.kalker import kalker_linear_jit
 from mbs.contact.polach import polach_jit
 from mbs.contact.table import FIELDS, ContactTable, F, lookup_jit
+from mbs.jit import njit
 
 CONTACT_OUT = ("N", "Fx", "Fy", "Mz", "gamma", "e", "s_wheel", "radius", "a", "b", "p0", "xi",
                "eta", "phi", "wear", "weight")

@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import math
 
-from mbs.contact._jit import njit
 from mbs.contact.kalker import kalker_coefficients_jit
+from mbs.jit import njit
 
 DEFAULT_NX = 24
 DEFAULT_NY = 24

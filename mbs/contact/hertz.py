@@ -23,7 +23,7 @@ import math
 from dataclasses import dataclass
 
 from cadfem.errors import InputError
-from mbs.contact._jit import njit
+from mbs.jit import njit
 
 
 @njit

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from cadfem.errors import InputError
-from mbs.contact._jit import njit
+from mbs.jit import njit
 
 # columns: g, then C11(nu = 0, .25, .5), C22(...), C23(...), C33(...)
 # branch a/b <= 1 (g = a/b)

@@ -28,8 +28,8 @@ import math
 from dataclasses import dataclass
 
 from cadfem.errors import InputError
-from mbs.contact._jit import njit
 from mbs.contact.kalker import kalker_coefficients_jit
+from mbs.jit import njit
 
 
 @dataclass(frozen=True)

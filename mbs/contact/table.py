@@ -22,7 +22,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from cadfem.errors import InputError
-from mbs.contact._jit import njit
 from mbs.contact.gap import (
     FLANGE,
     TREAD,
@@ -34,6 +33,7 @@ from mbs.contact.gap import (
 from mbs.contact.profile import Profile
 from mbs.contact.setup import NO_MOTION, RailMotion, WheelsetOnTrack, rot
 from mbs.contact.wheels import WheelProfile
+from mbs.jit import njit
 
 FIELDS = ("gap", "weight", "e", "z_rail", "s_wheel", "radius", "gamma", "wheel_curvature",
           "rail_curvature", "rolling_curvature")

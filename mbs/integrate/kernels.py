@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mbs.system.jit import njit
+from mbs.jit import njit
 
 
 @njit

@@ -19,16 +19,14 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from cadfem.errors import InputError
+from mbs.cache import cache_dir
 
 _RUN_PIPELINE = "import sys, pipeline; sys.exit(pipeline.main(sys.argv[1:]))"
 
 
 def default_cache_dir() -> Path:
-    env = os.environ.get("MBS_BODY_CACHE")
-    if env:
-        return Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "cadfem-mbs" / "bodies"
+    """``$MBS_BODY_CACHE``, else ``~/.cache/cadfem-mbs/bodies`` (:func:`mbs.cache.cache_dir`)."""
+    return cache_dir("MBS_BODY_CACHE", "bodies")
 
 
 def cached_name(file: str, make: Sequence[str]) -> str:

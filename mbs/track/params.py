@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from cadfem.errors import InputError
+from mbs.cache import cache_dir
 from mbs.track.recipe import REPO_ROOT, FasteningRecipe
 
 _RUN_PIPELINE = "import sys, pipeline; sys.exit(pipeline.main(sys.argv[1:]))"
@@ -52,11 +53,8 @@ _PLATE_SOURCES = ("meshes/guide_plate_wfp14.toml", "cadfem/components/guide_plat
 
 
 def default_cache_dir() -> Path:
-    env = os.environ.get("MBS_COMPONENT_CACHE")
-    if env:
-        return Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "cadfem-mbs" / "components"
+    """``$MBS_COMPONENT_CACHE``, else ``~/.cache/cadfem-mbs/components`` (:func:`mbs.cache.cache_dir`)."""
+    return cache_dir("MBS_COMPONENT_CACHE", "components")
 
 
 def _sources_hash(paths: tuple[str, ...]) -> str:

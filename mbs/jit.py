@@ -1,4 +1,7 @@
-"""numba ``njit(cache=True)`` when numba is installed, else the plain Python function (same results)."""
+"""numba ``njit(cache=True)`` if numba is installed, otherwise a no-op decorator (same results, slower).
+
+The one switch for every compiled kernel of the multibody side (bodies, forces, joints, integrator,
+contact)."""
 
 from __future__ import annotations
 
@@ -7,10 +10,11 @@ from typing import Any
 
 try:  # pragma: no cover - exercised implicitly
     from numba import njit as _njit
-except ImportError:  # pragma: no cover
-    _njit = None
 
-HAVE_NUMBA = _njit is not None
+    HAVE_NUMBA = True
+except ImportError:  # pragma: no cover
+    HAVE_NUMBA = False
+    _njit = None
 
 
 def njit(*args: Any, **kwargs: Any) -> Callable[..., Any]:
