@@ -64,6 +64,32 @@ def test_cli_writes_contract_json(fake_lab_body, monkeypatch, tmp_path):  # noqa
     assert data["guide_plate_contact"]["guide_plate_gauge+"]["closed"] is False
 
 
+def test_cli_elastic_sleeper_block(fake_lab_body, monkeypatch, tmp_path):  # noqa: F811
+    """--sleeper elastic: the block's bearing carries the load, the JSON reads the rail relative
+    to the block and gives the absolute motion and the block's beside it."""
+    import pipeline
+    from mbs.analyses import labtest
+
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
+    args = ["labtest", "--category", "C", "--clamp", "skl21", "--pad", "zw700", "--lateral-stiffness-kN-mm", "70"]
+    assert pipeline.main([*args, "--out", str(tmp_path / "r")]) == 0
+    assert pipeline.main([*args, "--sleeper", "elastic", "--out", str(tmp_path / "e")]) == 0
+    rigid = json.loads((tmp_path / "r" / "labtest-C-skl21-zw700.json").read_text())
+    data = json.loads((tmp_path / "e" / "labtest-C-skl21-zw700.json").read_text())
+    assert rigid["fastening"]["sleeper"] == "rigid" and "sleeper_block" not in rigid
+    assert data["fastening"]["sleeper"] == "elastic"
+    blk = data["sleeper_block"]
+    # the bearing's lateral spring carries P sin(alpha); the roll adds the block's tilt over its height
+    lat = 75e3 * math.sin(math.radians(33.0))
+    k_l = blk["bearing_kN_mm"]["lateral"] * 1e6
+    tilt = math.radians(blk["roll_deg"]) * blk["size_m"]["height"]
+    assert blk["lateral_mm"] == pytest.approx((lat / k_l + tilt) * 1e3, rel=5e-3)
+    assert blk["absolute"]["rail_head_lateral_mm"] == pytest.approx(
+        data["rail_head_lateral_mm"] + blk["lateral_at_gauge_point_mm"], rel=1e-9)
+    # relative to the block the fastening deforms as on the rigid block (small block rotation)
+    assert data["rail_head_lateral_mm"] == pytest.approx(rigid["rail_head_lateral_mm"], rel=2e-3)
+
+
 @pytest.mark.parametrize("params, words", [
     ({"category": "F", "clamp": "skl14", "pad": "zw700"}, ["category", "A, B, C, D, E"]),
     ({"category": "C", "clamp": "skl15", "pad": "zw700"}, ["skl15", "skl14, skl21, skl28"]),
@@ -74,6 +100,7 @@ def test_cli_writes_contract_json(fake_lab_body, monkeypatch, tmp_path):  # noqa
     ({"category": "C", "clamp": "skl14", "pad": "zw700", "preload-kN": "-1"}, ["preload-kN"]),
     ({"category": "C", "clamp": "skl14", "pad": "zw700", "pad-factor": "x"}, ["pad-factor", "not a number"]),
     ({"category": "C", "clamp": "skl14", "pad": "zw700", "speed": "3"}, ["speed", "valid"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw700", "sleeper": "wooden"}, ["sleeper", "rigid, elastic"]),
 ])
 def test_bad_input_names_the_culprit(params, words):
     from mbs.analyses.labtest import sweep_case

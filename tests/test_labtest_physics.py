@@ -189,3 +189,61 @@ def test_load_line_passes_through_the_gauge_side_surface(category: str, X: float
     hand = L * (FOOT_Z - depth_mm * 1e-3) - V * abs(y_mm) * 1e-3
     assert abs(T_foot[0]) == pytest.approx(hand, rel=1e-5)
     assert T_foot[1] == pytest.approx(0.0, abs=1e-9) and T_foot[2] == pytest.approx(0.0, abs=1e-6 * hand)
+
+
+def _elastic_block_solution(body, setup, load, stiffness: float | None = None):
+    """Solve the linear rail seat on the recipe's elastic block (or with every bearing stiffness
+    ``stiffness`` [N/m, N m/rad]); returns (summary, block)."""
+    from mbs.analyses.labtest import BLOCK, SleeperBlock, sleeper_block
+
+    blk = sleeper_block(setup.recipe)
+    if stiffness is not None:
+        blk = SleeperBlock(blk.length_m, blk.width_m, blk.height_m, (stiffness,) * 6)
+    sol = solve_rail_on_seats(body, [SEAT_INTERFACE], setup, [load], supports=[f"{BLOCK}.seat"],
+                              extra=blk.scenario(FOOT_Z))
+    return summarize(sol, setup, block=f"{BLOCK}.seat"), blk
+
+
+def test_elastic_sleeper_block_carries_the_load_on_its_bearing(coarse_lab_body):  # noqa: F811
+    """The rail seat (linear pad, no clamps) on the elastic block: the block's bearing carries the
+    load's resultant, so the block moves by K^-1 times the load's wrench about the centre of its
+    base (exact statics of a rigid block on a linear 6-DOF bearing, small rotations); relative to
+    the block the rail moves as on the rigid block (what transducers on the sleeper read)."""
+    setup = linear_setup(300e6, 0.2)
+    load = load_resultant(30e3, math.radians(20.0), 0.015, setup.recipe)
+    out, blk = _elastic_block_solution(coarse_lab_body, setup, load)
+    F, T = np.asarray(load.force_N), np.asarray(load.torque_Nm)
+    base = np.array([0.3, 0.0, FOOT_Z + blk.height_m])
+    M = T + np.cross(np.asarray(LOAD_REFERENCE_M) - base, F)
+    k = np.asarray(blk.stiffness)
+    theta = M / k[3:]
+    # the seat reference lies h above the base centre: its displacement adds theta x (0, 0, -h)
+    seat = F / k[:3] + np.cross(theta, [0.0, 0.0, -blk.height_m])
+    b = out["sleeper_block"]
+    assert math.radians(b["roll_deg"]) == pytest.approx(theta[0], rel=2e-3)
+    assert b["lateral_mm"] == pytest.approx(seat[1] * 1e3, rel=2e-3)
+    assert b["vertical_mm"] == pytest.approx(seat[2] * 1e3, rel=2e-3)
+    rigid = summarize(solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load]), setup)
+    for key in ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_foot_vertical_mm"):
+        assert out[key] == pytest.approx(rigid[key], rel=2e-3, abs=1e-4)
+        # the absolute motion is the relative one plus the block's
+        assert abs(b["absolute"][key] - out[key]) > 1e-3
+    assert math.radians(out["rail_rotation_deg"]) == pytest.approx(math.radians(rigid["rail_rotation_deg"]), rel=2e-3)
+
+
+def test_stiff_sleeper_block_bearing_is_the_rigid_block(coarse_lab_body):  # noqa: F811
+    """The recipe's stiffest bearing (1e12 N/m, over 3000 times the pad): absolute and relative
+    displacements both approach the rigid block's (the ground), the block's own motion being
+    about 3e-4 of the rail's."""
+    setup = linear_setup(300e6, 0.2)
+    rec = load_fastening_recipe(overrides={"clamps.per_rail_seat": 0, "pad.shear_ratio": 0.2,
+                                           "pad.shear_law": "elastic", "guide_plate.gap_m": 0.01,
+                                           "sleeper.elastic_vertical_N_per_m": 1e12,
+                                           "sleeper.elastic_lateral_N_per_m": 1e12})
+    setup = FasteningSetup(setup.pad, 1.0, setup.clamp, 0.0, None, 1.0, rec)
+    load = load_resultant(30e3, math.radians(20.0), 0.015, setup.recipe)
+    out, _ = _elastic_block_solution(coarse_lab_body, setup, load)
+    rigid = summarize(solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load]), setup)
+    for key in ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_foot_vertical_mm"):
+        assert out["sleeper_block"]["absolute"][key] == pytest.approx(rigid[key], rel=1e-3)
+        assert out[key] == pytest.approx(rigid[key], rel=1e-3)

@@ -1,7 +1,8 @@
 """Virtual fastening system test (EN 13481-2 categories A-E; study section 7.1, Tables 13-15, 22-24).
 
 A 0.6 m 60E2 rail section (the reduced body of ``mbs/track/recipes/rail_labtest.toml``) on one
-rail seat of the fastening model (:mod:`mbs.track.fastening`) on a rigid sleeper block. The clamps
+rail seat of the fastening model (:mod:`mbs.track.fastening`) on a sleeper block: rigid (the
+ground) or elastic (a rigid block on a uniform elastic bearing, :func:`sleeper_block`). The clamps
 are installed first; then the load P at the angle alpha to the vertical is applied, its line of
 action crossing the gauge-face plane (y = gauge face) X below the gauge line (z = 14 mm + X):
 
@@ -54,6 +55,14 @@ STRIP_INTERFACES = ("strip_1", "strip_2", "strip_3", "strip_4")
 SUPPORTS = ("strips", "rbe2")
 #: accepted ranges of the numeric options (SI)
 PAD_FACTOR_RANGE = (0.05, 20.0)
+#: the sleeper block under the rail seat (fastening.toml [sleeper]; `labtest --sleeper`)
+SLEEPERS = ("rigid", "elastic")
+#: the elastic block's body name and the rail seat's reference point (rail frame [m]:
+#: rail_labtest.toml interfaces.points.seat, x = 0.3 m, on the foot underside at y = 0)
+BLOCK = "block"
+SEAT_X_M = 0.3
+#: concrete density of the block [kg/m^3] (study Table 7; statics only: the mass does not enter)
+BLOCK_DENSITY_KG_M3 = 2600.0
 
 
 def rail_body_args(recipe: Path = RAIL_RECIPE, extra: tuple[str, ...] = ()) -> list[str]:
@@ -85,6 +94,7 @@ class LabTestInput:
     pad_factor : factor on the pad's vertical stiffness
     load_column : which P of Table 13: ``low`` (50 <= k_LFA < 200 MN/m), ``high`` (>= 200), ``auto``
         (from the pad's secant stiffness)
+    sleeper : ``rigid`` or ``elastic`` block (None: the recipe's ``[sleeper] default``)
     """
 
     category: str
@@ -94,6 +104,7 @@ class LabTestInput:
     preload_N: float | None = None
     pad_factor: float = 1.0
     load_column: str = "low"
+    sleeper: str | None = None
 
 
 def _pad_name(name: str) -> str:
@@ -113,9 +124,6 @@ def fastening_setup(clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | 
         clamps can give. lateral_stiffness_N_per_m : the lumped lateral stiffness or None.
     """
     rec = recipe if recipe is not None else load_fastening_recipe()
-    if rec.get("sleeper", "default") != "rigid":
-        raise InputError(f"{rec.path}: [sleeper] default = {rec.get('sleeper', 'default')!r}: only the rigid sleeper "
-                         "block is modelled (the track with sleepers on ballast: track-section --scenario prudhomme)")
     name = clamp.lower().replace(" ", "")
     if name not in rec.clamp_names:
         raise InputError(f"unknown clamp {clamp!r}; valid clamps: {', '.join(rec.clamp_names)}")
@@ -155,6 +163,61 @@ def make_setup(inp: LabTestInput, recipe: FasteningRecipe | None = None, *, resu
     return fastening_setup(inp.clamp, inp.pad, lateral_stiffness_N_per_m=inp.lateral_stiffness_N_per_m,
                            preload_N=inp.preload_N, pad_factor=inp.pad_factor, recipe=recipe,
                            results_dir=results_dir, cache_dir=cache_dir)
+
+
+def sleeper_kind(inp: LabTestInput, recipe: FasteningRecipe) -> str:
+    """``rigid`` or ``elastic``: the input's choice, else the recipe's ``[sleeper] default``."""
+    v = inp.sleeper if inp.sleeper is not None else str(recipe.get("sleeper", "default"))
+    if v not in SLEEPERS:
+        raise InputError(f"sleeper = {v!r}; valid: {', '.join(SLEEPERS)}")
+    return v
+
+
+@dataclass(frozen=True)
+class SleeperBlock:
+    """The lab test's elastic sleeper block: a rigid body on a uniform elastic bearing under its base.
+
+    length_m : across the rail (y); width_m : along the rail (x); height_m : seat to base [m]
+    stiffness : (6,) the bearing's stiffness about the centre of the base, x y z [N/m] and
+        roll pitch yaw [N m/rad] (rail frame, docs/conventions.md)
+    """
+
+    length_m: float
+    width_m: float
+    height_m: float
+    stiffness: tuple[float, float, float, float, float, float]
+
+    @property
+    def mass_kg(self) -> float:
+        return BLOCK_DENSITY_KG_M3 * self.length_m * self.width_m * self.height_m
+
+    def inertia_kg_m2(self) -> list[float]:
+        """(3,) principal inertia of the solid block about its centre [kg m^2]."""
+        a, b, h, m = self.width_m, self.length_m, self.height_m, self.mass_kg
+        return [m * (b**2 + h**2) / 12.0, m * (a**2 + h**2) / 12.0, m * (a**2 + b**2) / 12.0]
+
+    def scenario(self, foot_z_m: float) -> dict[str, Any]:
+        """Scenario tables (bodies, ground markers, forces) of the block under a seat at
+        (SEAT_X_M, 0, foot_z_m): markers ``block.seat`` (the seat reference) and ``block.base``."""
+        h = self.height_m
+        c = [SEAT_X_M, 0.0, foot_z_m + 0.5 * h]
+        return {
+            "bodies": {BLOCK: {"type": "rigid", "mass_kg": self.mass_kg, "inertia_kg_m2": self.inertia_kg_m2(),
+                               "position_m": c, "markers": {"seat": [0.0, 0.0, -0.5 * h], "base": [0.0, 0.0, 0.5 * h]}}},
+            "ground": {"markers": {"bearing": {"position_m": [SEAT_X_M, 0.0, foot_z_m + h]}}},
+            "forces": {"block_bearing": {"type": "bushing", "a": "ground.bearing", "b": f"{BLOCK}.base",
+                                         "stiffness": list(self.stiffness)}},
+        }
+
+
+def sleeper_block(recipe: FasteningRecipe) -> SleeperBlock:
+    """The elastic block of ``[sleeper]``: bearing k_v (vertical), k_l (lateral and longitudinal), roll
+    ``k_v l^2 / 12``, pitch ``k_v w^2 / 12``, yaw ``k_l (l^2 + w^2) / 12`` (a uniform layer under the
+    l x w base)."""
+    kv = recipe.number("sleeper", "elastic_vertical_N_per_m")
+    kl = recipe.number("sleeper", "elastic_lateral_N_per_m")
+    ln, w, h = (recipe.number("sleeper", k) for k in ("block_length_m", "block_width_m", "block_height_m"))
+    return SleeperBlock(ln, w, h, (kl, kl, kv, kv * ln**2 / 12.0, kv * w**2 / 12.0, kl * (ln**2 + w**2) / 12.0))
 
 
 def lab_support(recipe: FasteningRecipe) -> str:
@@ -201,8 +264,15 @@ def load_resultant(P: float, alpha: float, X: float, recipe: FasteningRecipe,
 
 
 def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE, load_marker: str = LOAD_INTERFACE,
-              load_ref: tuple[float, float, float] = LOAD_REFERENCE_M, seat_index: int = 0) -> dict[str, Any]:
-    """Outputs of a solved rail seat: displacements at the gauge point and the foot, forces."""
+              load_ref: tuple[float, float, float] = LOAD_REFERENCE_M, seat_index: int = 0,
+              block: str | None = None) -> dict[str, Any]:
+    """Outputs of a solved rail seat: displacements at the gauge point and the foot, forces.
+
+    block : the sleeper block's seat marker (e.g. ``"block.seat"``, at the seat reference on the foot
+        underside) when the block is a body: the displacements and rotations are then relative to
+        the block (what transducers on the sleeper read), and ``absolute`` and ``sleeper_block``
+        give the motion against the ground. None: a rigid block (the ground).
+    """
     rec = setup.recipe
     gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m") - load_ref[2])
     d_head = sol.point_displacement(f"rail.{load_marker}", gauge)
@@ -213,6 +283,24 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
         d_foot = sol.point_displacement(f"rail.{seat}", (0.0, 0.0, 0.0))
         roll = sol.roll(f"rail.{seat}")
     roll_head = sol.roll(f"rail.{load_marker}")
+    block_out: dict[str, Any] | None = None
+    if block is not None:
+        # the block's rigid motion at the gauge point and at the seat reference (its marker)
+        g_seat = (0.0, gauge[1], rec.number("rail", "gauge_z_m") - rec.number("rail", "foot_z_m"))
+        b_head = sol.point_displacement(block, g_seat)
+        b_head_pre = sol.point_displacement(block, g_seat, q=sol.q_pre)
+        b_seat = sol.point_displacement(block, (0.0, 0.0, 0.0))
+        b_roll = sol.roll(block)
+        block_out = {
+            "lateral_mm": float(b_seat[1] * 1e3), "vertical_mm": float(b_seat[2] * 1e3),
+            "roll_deg": float(math.degrees(b_roll)), "lateral_at_gauge_point_mm": float(b_head[1] * 1e3),
+            "absolute": {"rail_head_lateral_mm": float(d_head[1] * 1e3), "rail_head_vertical_mm": float(d_head[2] * 1e3),
+                         "rail_foot_lateral_mm": float(d_foot[1] * 1e3), "rail_foot_vertical_mm": float(d_foot[2] * 1e3),
+                         "rail_rotation_deg": float(math.degrees(roll)),
+                         "rail_head_rotation_deg": float(math.degrees(roll_head))},
+        }
+        d_head, d_head_pre, d_foot = d_head - b_head, d_head_pre - b_head_pre, d_foot - b_seat
+        roll, roll_head = roll - b_roll, roll_head - b_roll
     f, m = sol.element_outputs()
     names = sol.seats.names
     parts = sol.parts[seat_index]
@@ -259,6 +347,7 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
         "element_forces": forces,
         "guide_plate_contact": contact,
         "middle_bend_stop_contact": stops,
+        **({} if block_out is None else {"sleeper_block": block_out}),
     }
 
 
@@ -273,9 +362,19 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
         body = body_file
     else:
         body = lab_rail_body(body_cache, extra=STRIP_BODY_ARGS) if support == "strips" else lab_rail_body(body_cache)
+    sleeper = sleeper_kind(inp, setup.recipe)
+    blk = sleeper_block(setup.recipe) if sleeper == "elastic" else None
     sol = solve_rail_on_seats(body, [SEAT_INTERFACE], setup, [load_resultant(P, alpha, X, setup.recipe)],
-                              seat_strips=[STRIP_INTERFACES] if support == "strips" else None)
-    out = summarize(sol, setup)
+                              seat_strips=[STRIP_INTERFACES] if support == "strips" else None,
+                              supports=None if blk is None else [f"{BLOCK}.seat"],
+                              extra=None if blk is None else blk.scenario(setup.recipe.number("rail", "foot_z_m")))
+    out = summarize(sol, setup, block=None if blk is None else f"{BLOCK}.seat")
+    if blk is not None:
+        out["sleeper_block"].update({
+            "bearing_kN_mm": {"vertical": blk.stiffness[2] / 1e6, "lateral": blk.stiffness[1] / 1e6},
+            "bearing_kNm_per_mrad": {"roll": blk.stiffness[3] / 1e9, "pitch": blk.stiffness[4] / 1e9,
+                                     "yaw": blk.stiffness[5] / 1e9},
+            "size_m": {"length": blk.length_m, "width": blk.width_m, "height": blk.height_m}})
     c = setup.clamp
     out.update({
         "category": inp.category, "clamp": c.name, "pad": setup.pad.name,
@@ -285,6 +384,7 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
         "fastening": {
             "lateral_model": "lumped" if setup.lateral_lumped_N_per_m is not None else "guide plates + pad shear + clamps",
             "foot_support": support,
+            "sleeper": sleeper,
             "lateral_stiffness_kN_mm": None if setup.lateral_lumped_N_per_m is None else setup.lateral_lumped_N_per_m / 1e6,
             "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3,
             "clamp_vertical_rate_kN_mm": c.vertical_N_per_m / 1e6,
@@ -304,7 +404,8 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
 
 # ---------------------------------------------------------------------- sweep contract
 #: option names of `pipeline.py labtest` accepted by :func:`sweep_case` (without dashes)
-SWEEP_KEYS = ("category", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "load-column")
+SWEEP_KEYS = ("category", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "load-column",
+              "sleeper")
 #: the flat scalar outputs of :func:`sweep_case`
 SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_rotation_deg", "rail_head_rotation_deg",
                  "rail_head_vertical_mm", "pad_resultant_kN", "clamp_toe_min_kN", "lateral_support_kN")
@@ -340,9 +441,12 @@ def input_from_options(params: Mapping[str, str]) -> LabTestInput:
     cat = str(params["category"]).upper()
     if cat not in CATEGORIES:
         raise InputError(f"category = {params['category']!r}; valid categories: {', '.join(CATEGORIES)}")
+    sleeper = params.get("sleeper") or None
+    if sleeper is not None and sleeper not in SLEEPERS:
+        raise InputError(f"sleeper = {sleeper!r}; valid: {', '.join(SLEEPERS)}")
     return LabTestInput(cat, str(params["clamp"]), str(params["pad"]),
                         None if k is None else k * 1e6, None if pre is None else pre * 1e3,
-                        1.0 if fac is None else fac, col)
+                        1.0 if fac is None else fac, col, sleeper)
 
 
 def flat_outputs(summary: Mapping[str, Any]) -> dict[str, float]:

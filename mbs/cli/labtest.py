@@ -35,6 +35,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--load-column", dest="load_column", default="low", choices=("low", "high", "auto"),
                         help="P of Table 13: low = 50 <= k_LFA < 200 MN/m (default, as the study's Tables 14-15), "
                              "high = k_LFA >= 200 MN/m, auto = from the pad's secant stiffness")
+    parser.add_argument("--sleeper", default=None, choices=("rigid", "elastic"),
+                        help="the sleeper block: rigid, or elastic (a rigid block on the bearing of fastening.toml "
+                             "[sleeper]; displacements then relative to the block). Default: the recipe's")
     add_out_arg(parser)
 
 
@@ -42,7 +45,7 @@ def options(args: argparse.Namespace) -> dict[str, str]:
     """The CLI options as the sweep_case parameter dictionary (strings, keys without dashes)."""
     p = {"category": args.category, "clamp": args.clamp, "pad": args.pad, "load-column": args.load_column}
     for key, val in (("lateral-stiffness-kN-mm", args.lateral), ("preload-kN", args.preload),
-                     ("pad-factor", args.pad_factor)):
+                     ("pad-factor", args.pad_factor), ("sleeper", args.sleeper)):
         if val is not None:
             p[key] = str(val)
     return p
@@ -73,6 +76,12 @@ def handler(args: argparse.Namespace) -> int:
     rows += [(f"guide plate {k} [kN]", f"{v / 1e3:.3f}") for k, v in ef.get("guide_plates_N", {}).items()]
     if "lateral_lumped_N" in ef:
         rows.append(("lumped lateral spring [kN]", f"{ef['lateral_lumped_N'] / 1e3:.3f}"))
+    if "sleeper_block" in summary:
+        blk = summary["sleeper_block"]
+        rows += [("(displacements relative to the sleeper block)", ""),
+                 ("block lateral / vertical [mm], roll [deg]",
+                  f"{blk['lateral_mm']:.3f} / {blk['vertical_mm']:.3f}, {blk['roll_deg']:.3f}"),
+                 ("rail head lateral, absolute [mm]", f"{blk['absolute']['rail_head_lateral_mm']:.3f}")]
     print_table(("quantity", "value"), rows,
                 title=f"labtest {summary['category']} {summary['clamp']} {summary['pad']} ({summary['fastening']['lateral_model']})")
     print(f"wrote {path}")

@@ -95,6 +95,10 @@ class SolvedRail:
         return out["force_N"], out["measure_m"]
 
 
+#: Newton steps below this share of the coordinates' size end a stage (round-off level)
+STEP_TOL = 1e-13
+
+
 def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, *, load_steps: int,
             tol: float, max_iterations: int = 60) -> tuple[np.ndarray, int]:
     """Static equilibrium ``Q(q; s) = 0`` for s = 1/n .. 1 by Newton with the tangent
@@ -126,6 +130,11 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
                 break
             qt = system.retract(qt, dx)
             total += 1
+            if np.abs(dx).max() <= STEP_TOL * (1.0 + float(np.abs(qt).max())):
+                # the step is at round-off: a stiff element (a 1e12 N/m bearing) keeps the force
+                # residual above tol * scale by eps * k * |position| however close q is
+                ok = True
+                break
         if ok:
             q, s_done = qt, s
         else:

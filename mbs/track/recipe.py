@@ -43,6 +43,9 @@ BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
     ("clamps", "stop_stiffness_N_per_m"): (1e3, 1e12),
     ("sleeper", "elastic_vertical_N_per_m"): (1e3, 1e12),
     ("sleeper", "elastic_lateral_N_per_m"): (1e3, 1e12),
+    ("sleeper", "block_length_m"): (0.05, 3.0),
+    ("sleeper", "block_width_m"): (0.05, 1.0),
+    ("sleeper", "block_height_m"): (0.05, 1.0),
 }
 INTEGER_KEYS = {("pad", "points_across"), ("pad", "points_along"), ("clamps", "per_rail_seat")}
 SLEEPERS = ("rigid", "elastic")
