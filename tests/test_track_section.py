@@ -82,15 +82,16 @@ def test_sweep_case_and_bad_scenario(fake_long_body, monkeypatch):
         track_section.sweep_case({"scenario": "typical-F", "clamp": "skl21", "pad": "zw687"})
 
 
-def test_sleeper_track_prudhomme(short_rbe2_body):
-    """Prud'homme: 77 kN for a 200 kN axle; the pads carry the lateral load to the sleepers and the
-    ballast (lateral equilibrium); the sleeper lateral stiffness follows the vertical load between
-    21.3 kN/mm (unloaded) and the loaded value; the pad matters more than the sleeper support."""
+def test_sleeper_track_prudhomme(short_track_body):
+    """Prud'homme (foot strips, the default): 77 kN for a 200 kN axle; the pads carry the lateral load
+    to the sleepers and the ballast (lateral equilibrium); the sleeper lateral stiffness follows the
+    vertical load between 21.3 kN/mm (unloaded) and the loaded value; the pad matters more than the
+    sleeper support."""
     from mbs.analyses.track_sleepers import prudhomme_lateral_N, run_track_sleepers
 
     assert prudhomme_lateral_N(200e3) == pytest.approx(76.67e3, rel=1e-3)
     out = {(pad, k): run_track_sleepers("skl21", pad, sleeper_lateral_N_per_m=k, lateral_stiffness_N_per_m=LUMPED,
-                                        body_file=short_rbe2_body)
+                                        body_file=short_track_body)
            for pad in ("zw687", "zw1000") for k in (25e6, 40e6)}
     for (pad, k), o in out.items():
         kl = np.array(o["line"]["sleeper_lateral_kN_mm"]) * 1e6
@@ -105,6 +106,31 @@ def test_sleeper_track_prudhomme(short_rbe2_body):
     assert sleeper_effect < pad_effect
     # softer ballast: the sleepers move more
     assert out[("zw687", 25e6)]["sleeper_lateral_max_mm"] > out[("zw687", 40e6)]["sleeper_lateral_max_mm"]
+    assert all(o["foot_support"] == "strips" for o in out.values())
+
+
+def test_sleeper_track_strips_against_rbe2(short_track_body, short_rbe2_body):
+    """The Prud'homme case with rbe2 seats (a rigid foot underside) and with the strips: the bending
+    flange lets the head move more relative to the sleeper; both balance the lateral load on the
+    ballast; a softer pad (--pad-factor 0.5) lets it move more still."""
+    from mbs.analyses.track_sleepers import run_track_sleepers
+    from mbs.track.recipe import load_fastening_recipe
+
+    kw = {"sleeper_lateral_N_per_m": 30e6, "lateral_stiffness_N_per_m": LUMPED}
+    strips = run_track_sleepers("skl21", "zw700", body_file=short_track_body, **kw)
+    rigid = run_track_sleepers("skl21", "zw700", body_file=short_rbe2_body,
+                               fastening_recipe=load_fastening_recipe(overrides={"rail_foot.track_support": "rbe2"}),
+                               **kw)
+    soft = run_track_sleepers("skl21", "zw700", body_file=short_track_body, pad_factor=0.5, **kw)
+    assert rigid["foot_support"] == "rbe2" and soft["pad_factor"] == 0.5
+    for o in (strips, rigid, soft):
+        kl = np.array(o["line"]["sleeper_lateral_kN_mm"]) * 1e6
+        f = kl * np.array(o["line"]["sleeper_cm_lateral_mm"]) * 1e-3
+        assert f.sum() == pytest.approx(o["lateral_force_kN"] * 1e3, rel=1e-6)
+    assert strips["rail_head_lateral_rel_sleeper_mm"] > rigid["rail_head_lateral_rel_sleeper_mm"]
+    assert soft["rail_head_lateral_rel_sleeper_mm"] > strips["rail_head_lateral_rel_sleeper_mm"]
+    with pytest.raises(InputError, match="strip_a_1"):
+        run_track_sleepers("skl21", "zw700", body_file=short_rbe2_body, **kw)
 
 
 def test_cli_track_section_and_prudhomme(fake_long_body, monkeypatch, tmp_path):
@@ -121,10 +147,11 @@ def test_cli_track_section_and_prudhomme(fake_long_body, monkeypatch, tmp_path):
     assert data["rail_head_lateral_mm"] == pytest.approx(max(data["displacement_line"]["rail_head_lateral_mm"]))
     assert len(data["displacement_line"]["x_m"]) == 7
     assert pipeline.main(["track-section", "--scenario", "prudhomme", "--clamp", "skl21", "--pad", "zw687",
-                          "--lateral-stiffness-kN-mm", "70", "--sleeper-lateral-kN-mm", "30",
+                          "--lateral-stiffness-kN-mm", "70", "--sleeper-lateral-kN-mm", "30", "--preload-kN", "16",
                           "--out", str(tmp_path)]) == 0
     pr = json.loads((tmp_path / "track-section-prudhomme-skl21-zw687.json").read_text())
     assert pr["sleeper_lateral_loaded_kN_mm"] == pytest.approx(30.0)
+    assert pr["rail_seat_preload_kN"] == pytest.approx(16.0) and pr["foot_support"] == "strips"
     assert pipeline.main(["track-section", "--scenario", "typical-Z", "--clamp", "skl21", "--pad", "zw687",
                           "--out", str(tmp_path)]) == 2
 

@@ -25,7 +25,7 @@ import numpy as np
 
 from cadfem.errors import InputError
 from mbs.analyses.labtest import fastening_setup
-from mbs.analyses.track_section import long_rail_body, seat_layout
+from mbs.analyses.track_section import STRIP_BODY_ARGS, long_rail_body, seat_layout, seat_strip_names, track_support
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.recipe import RECIPES_DIR
 
@@ -54,9 +54,15 @@ def _tributary(x: np.ndarray, centre: float, length: float, pitch: float) -> np.
 
 
 def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float | None = None,
-                       lateral_stiffness_N_per_m: float | None = None, body_file: Path | None = None,
-                       recipe: Path = SLEEPER_RECIPE) -> dict[str, Any]:
-    """Solve the Prud'homme case on the track section with sleepers; JSON-ready summary."""
+                       lateral_stiffness_N_per_m: float | None = None, preload_N: float | None = None,
+                       pad_factor: float = 1.0, body_file: Path | None = None,
+                       recipe: Path = SLEEPER_RECIPE, fastening_recipe: Any = None) -> dict[str, Any]:
+    """Solve the Prud'homme case on the track section with sleepers; JSON-ready summary.
+
+    fastening_recipe : a FasteningRecipe (default: mbs/track/recipes/fastening.toml); its
+        ``[rail_foot] track_support`` picks the seat model (4 foot strips or rbe2), and a given
+        ``body_file`` must hold its interfaces
+    """
     rec = sleeper_recipe(recipe)
     sl, bal, pru = rec["sleeper"], rec["ballast"], rec["prudhomme"]
     k_un = float(bal["lateral_unloaded_N_per_m"])
@@ -64,8 +70,13 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     if not k_un <= k_lo <= 10.0 * k_un:
         raise InputError(f"sleeper-lateral-kN-mm = {k_lo / 1e6:g} must lie between the unloaded {k_un / 1e6:g} "
                          f"and {10 * k_un / 1e6:g} kN/mm")
-    setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m)
-    body = body_file if body_file is not None else long_rail_body()
+    setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
+                            pad_factor=pad_factor, recipe=fastening_recipe)
+    support = track_support(setup.recipe)
+    if body_file is not None:
+        body = body_file
+    else:
+        body = long_rail_body(extra=STRIP_BODY_ARGS if support == "strips" else ())
     x, _ = seat_layout(body)
     n = x.size
     pitch = float(np.median(np.diff(x)))
@@ -105,7 +116,8 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
                 "type": "bushing", "a": f"ground.ballast_{i}", "b": f"sleeper_{i}.cm",
                 "stiffness": [kl, kl, kv, kv * L**2 / 12.0, kv * w**2 / 12.0, kl * w**2 / 12.0]}
         sol = solve_rail_on_seats(body, [f"seat_{i}" for i in range(1, n + 1)], setup, loads,
-                                  supports=supports, extra=extra)
+                                  supports=supports, extra=extra,
+                                  seat_strips=seat_strip_names(n) if support == "strips" else None)
         k_used = k_lat.copy()
         V = np.array([sol.point_displacement(f"sleeper_{i}.cm", (0, 0, 0))[2] for i in range(1, n + 1)]) * kv
         V = np.maximum(V, 0.0)
@@ -121,7 +133,8 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     cm = np.array([sol.point_displacement(f"sleeper_{i}.cm", (0, 0, 0))[1] for i in range(1, n + 1)])
     rel = head - sleeper
     return {
-        "clamp": setup.clamp.name, "pad": setup.pad.name,
+        "clamp": setup.clamp.name, "pad": setup.pad.name, "foot_support": support,
+        "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3, "pad_factor": setup.pad_factor,
         "lateral_force_kN": H / 1e3, "wheel_load_kN": Q / 1e3, "wheel_x_m": [float(x[lead - 1]), float(x[trail - 1])],
         "rail_head_lateral_rel_sleeper_mm": float(rel.max() * 1e3),
         "rail_head_lateral_mm": float(head.max() * 1e3),

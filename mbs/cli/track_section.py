@@ -83,11 +83,8 @@ def _report(out: Path, name: str, summary: dict, rows: list[tuple[str, str]], ti
 def _prudhomme(args: argparse.Namespace, kw: dict) -> int:
     from mbs.analyses.track_sleepers import run_track_sleepers
 
-    if kw["preload_N"] is not None or kw["pad_factor"] != 1.0:
-        from cadfem.errors import InputError
-
-        raise InputError("track-section --scenario prudhomme: --preload-kN and --pad-factor are not supported")
     s = run_track_sleepers(args.clamp, args.pad, lateral_stiffness_N_per_m=kw["lateral_stiffness_N_per_m"],
+                           preload_N=kw["preload_N"], pad_factor=kw["pad_factor"],
                            sleeper_lateral_N_per_m=None if args.sleeper_lateral is None else args.sleeper_lateral * 1e6)
     rows = [("lateral force [kN] over 2 m / wheel load [kN]", f"{s['lateral_force_kN']:.1f} / {s['wheel_load_kN']:.0f}"),
             ("rail head lateral rel. sleeper, max [mm]", f"{s['rail_head_lateral_rel_sleeper_mm']:.3f}"),
