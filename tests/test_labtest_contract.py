@@ -90,6 +90,25 @@ def test_cli_elastic_sleeper_block(fake_lab_body, monkeypatch, tmp_path):  # noq
     assert data["rail_head_lateral_mm"] == pytest.approx(rigid["rail_head_lateral_mm"], rel=2e-3)
 
 
+def test_cli_repeated_loading(fake_lab_body, monkeypatch, tmp_path):  # noqa: F811
+    """--cycles 3 (component lateral model: pad shear with friction): the JSON lists every load
+    application, the residual after each unloading but the last, and reports the last peak."""
+    import pipeline
+    from mbs.analyses import labtest
+
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
+    assert pipeline.main(["labtest", "--category", "C", "--clamp", "skl14", "--pad", "zw700", "--cycles", "3",
+                          "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "labtest-C-skl14-zw700.json").read_text())
+    assert data["fastening"]["load_cycles"] == 3
+    rows = data["cycles"]
+    assert [r["cycle"] for r in rows] == [1, 2, 3]
+    assert all("residual_rail_head_lateral_mm" in r for r in rows[:2]) and "residual_rail_head_lateral_mm" not in rows[2]
+    assert data["rail_head_lateral_mm"] == pytest.approx(rows[-1]["rail_head_lateral_mm"])
+    for r in rows[:2]:  # unloaded, the rail stands between its start and the peak
+        assert -1e-3 <= r["residual_rail_foot_lateral_mm"] < r["rail_foot_lateral_mm"]
+
+
 @pytest.mark.parametrize("params, words", [
     ({"category": "F", "clamp": "skl14", "pad": "zw700"}, ["category", "A, B, C, D, E"]),
     ({"category": "C", "clamp": "skl15", "pad": "zw700"}, ["skl15", "skl14, skl21, skl28"]),
@@ -101,6 +120,8 @@ def test_cli_elastic_sleeper_block(fake_lab_body, monkeypatch, tmp_path):  # noq
     ({"category": "C", "clamp": "skl14", "pad": "zw700", "pad-factor": "x"}, ["pad-factor", "not a number"]),
     ({"category": "C", "clamp": "skl14", "pad": "zw700", "speed": "3"}, ["speed", "valid"]),
     ({"category": "C", "clamp": "skl14", "pad": "zw700", "sleeper": "wooden"}, ["sleeper", "rigid, elastic"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw700", "cycles": "0"}, ["cycles", "1..1000"]),
+    ({"category": "C", "clamp": "skl14", "pad": "zw700", "cycles": "2.5"}, ["cycles", "whole number"]),
 ])
 def test_bad_input_names_the_culprit(params, words):
     from mbs.analyses.labtest import sweep_case

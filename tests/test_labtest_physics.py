@@ -247,3 +247,39 @@ def test_stiff_sleeper_block_bearing_is_the_rigid_block(coarse_lab_body):  # noq
     for key in ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_foot_vertical_mm"):
         assert out["sleeper_block"]["absolute"][key] == pytest.approx(rigid[key], rel=1e-3)
         assert out[key] == pytest.approx(rigid[key], rel=1e-3)
+
+
+def test_repeated_loading_friction_hysteresis_by_hand(coarse_lab_body):  # noqa: F811
+    """Repeated loading (3 load applications) of a rigid foot held laterally by the pad's friction
+    (mu N, N the pad force: the load's V plus two constant clamp forces 2 P_c) and the field-side
+    guide plates (no gap, k_g): under load the pad slides, u_peak = (L - mu (2 P_c + V)) / k_g; taken
+    off, the plates push the rail back until the pad slides the other way at mu 2 P_c, so
+    u_res = mu 2 P_c / k_g remains; every reload reaches the same peak (shakedown at once)."""
+    from mbs.analyses.labtest import cycle_table
+
+    k_v, k_g, P_c, mu = 300e6, 20e6, 5e3, 0.3
+    rec = load_fastening_recipe(overrides={"pad.shear_ratio": 1.0, "pad.friction": mu, "guide_plate.gap_m": 0.0,
+                                           "guide_plate.contact_height_m": 0.0, "clamps.skl21.stop_clearance_m": 0.03})
+    d = np.array([0.0, 1.0])
+    pad = RailPad("linear", 0.18, 0.15, 0.007, d, k_v * d, k_v, 1.0, "test: linear pad")
+    clamp = ClampFigures("skl21", 0.0, 0.0, 0.0, 0.0, 0.0, 0.05, 0.0, 0.02, {}, 0.010)
+    setup = FasteningSetup(pad, 1.0, clamp, P_c, None, k_g, rec)  # P_c per clamp, two clamps
+    P, alpha = 30e3, math.radians(33.0)
+    L, V = P * math.sin(alpha), P * math.cos(alpha)
+    load = load_resultant(P, alpha, 0.015, rec)
+    sol = solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load], cycles=3)
+    rows = cycle_table(sol, setup)
+    u_peak = (L - mu * (2.0 * P_c + V)) / k_g
+    u_res = mu * 2.0 * P_c / k_g
+    assert [r["cycle"] for r in rows] == [1, 2, 3]
+    for r in rows:
+        assert r["rail_foot_lateral_mm"] == pytest.approx(u_peak * 1e3, rel=2e-3)
+        assert r["pad_shear_sliding"]
+        assert r["guide_plates_closed"] == ["guide_plate_field+", "guide_plate_field-"]
+    for r in rows[:-1]:
+        assert r["residual_rail_foot_lateral_mm"] == pytest.approx(u_res * 1e3, rel=2e-3)
+    assert "residual_rail_foot_lateral_mm" not in rows[-1]
+    # the summary is the last peak; one load application leaves no cycle history to report
+    assert summarize(sol, setup)["rail_foot_lateral_mm"] == pytest.approx(rows[-1]["rail_foot_lateral_mm"])
+    one = solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load])
+    assert summarize(one, setup)["rail_foot_lateral_mm"] == pytest.approx(u_peak * 1e3, rel=2e-3)

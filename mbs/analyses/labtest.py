@@ -20,6 +20,7 @@ their analyses through :mod:`mbs.track.params`.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 from collections.abc import Mapping
@@ -32,7 +33,7 @@ import numpy as np
 from cadfem.data.rail_pads import PAD_NAMES, rail_pad
 from cadfem.errors import InputError
 from mbs.scenario.body_files import resolve_body_file
-from mbs.track.assembly import RailLoad, SolvedRail, solve_rail_on_seats
+from mbs.track.assembly import MAX_CYCLES, RailLoad, SolvedRail, solve_rail_on_seats
 from mbs.track.data.study_tables import (
     EN13481_2_LOAD_CASES,
     K_LFA_COLUMN_BOUNDARY_N_PER_M,
@@ -95,6 +96,7 @@ class LabTestInput:
     load_column : which P of Table 13: ``low`` (50 <= k_LFA < 200 MN/m), ``high`` (>= 200), ``auto``
         (from the pad's secant stiffness)
     sleeper : ``rigid`` or ``elastic`` block (None: the recipe's ``[sleeper] default``)
+    cycles : load applications (repeated loading; the outputs are those at the last peak)
     """
 
     category: str
@@ -105,6 +107,7 @@ class LabTestInput:
     pad_factor: float = 1.0
     load_column: str = "low"
     sleeper: str | None = None
+    cycles: int = 1
 
 
 def _pad_name(name: str) -> str:
@@ -351,6 +354,23 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
     }
 
 
+def cycle_table(sol: SolvedRail, setup: FasteningSetup, block: str | None = None) -> list[dict[str, Any]]:
+    """Per load application of a repeated loading: the displacements at its peak and, after the
+    unloading that follows, what remains (the friction elements' slip; mm, deg)."""
+    keys = ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_rotation_deg")
+    rows = []
+    for i, (q_peak, q_off) in enumerate(sol.cycles, start=1):
+        peak = summarize(dataclasses.replace(sol, q=q_peak), setup, block=block)
+        row: dict[str, Any] = {"cycle": i, **{k: peak[k] for k in keys},
+                               "guide_plates_closed": sorted(k for k, v in peak["guide_plate_contact"].items() if v["closed"]),
+                               "pad_shear_sliding": peak["element_forces"]["pad_shear_sliding"]}
+        if q_off is not None:
+            off = summarize(dataclasses.replace(sol, q=q_off), setup, block=block)
+            row.update({f"residual_{k}": off[k] for k in keys})
+        rows.append(row)
+    return rows
+
+
 def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, results_dir: Path | None = None,
                 cache_dir: Path | None = None, body_cache: Path | None = None, body_file: Path | None = None
                 ) -> dict[str, Any]:
@@ -367,8 +387,12 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
     sol = solve_rail_on_seats(body, [SEAT_INTERFACE], setup, [load_resultant(P, alpha, X, setup.recipe)],
                               seat_strips=[STRIP_INTERFACES] if support == "strips" else None,
                               supports=None if blk is None else [f"{BLOCK}.seat"],
-                              extra=None if blk is None else blk.scenario(setup.recipe.number("rail", "foot_z_m")))
-    out = summarize(sol, setup, block=None if blk is None else f"{BLOCK}.seat")
+                              extra=None if blk is None else blk.scenario(setup.recipe.number("rail", "foot_z_m")),
+                              cycles=inp.cycles)
+    block_marker = None if blk is None else f"{BLOCK}.seat"
+    out = summarize(sol, setup, block=block_marker)
+    if inp.cycles > 1:
+        out["cycles"] = cycle_table(sol, setup, block_marker)
     if blk is not None:
         out["sleeper_block"].update({
             "bearing_kN_mm": {"vertical": blk.stiffness[2] / 1e6, "lateral": blk.stiffness[1] / 1e6},
@@ -385,6 +409,7 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
             "lateral_model": "lumped" if setup.lateral_lumped_N_per_m is not None else "guide plates + pad shear + clamps",
             "foot_support": support,
             "sleeper": sleeper,
+            "load_cycles": inp.cycles,
             "lateral_stiffness_kN_mm": None if setup.lateral_lumped_N_per_m is None else setup.lateral_lumped_N_per_m / 1e6,
             "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3,
             "clamp_vertical_rate_kN_mm": c.vertical_N_per_m / 1e6,
@@ -405,7 +430,7 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
 # ---------------------------------------------------------------------- sweep contract
 #: option names of `pipeline.py labtest` accepted by :func:`sweep_case` (without dashes)
 SWEEP_KEYS = ("category", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "load-column",
-              "sleeper")
+              "sleeper", "cycles")
 #: the flat scalar outputs of :func:`sweep_case`
 SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_rotation_deg", "rail_head_rotation_deg",
                  "rail_head_vertical_mm", "pad_resultant_kN", "clamp_toe_min_kN", "lateral_support_kN")
@@ -444,9 +469,12 @@ def input_from_options(params: Mapping[str, str]) -> LabTestInput:
     sleeper = params.get("sleeper") or None
     if sleeper is not None and sleeper not in SLEEPERS:
         raise InputError(f"sleeper = {sleeper!r}; valid: {', '.join(SLEEPERS)}")
+    cyc = _float(params, "cycles", 1, MAX_CYCLES)
+    if cyc is not None and cyc != int(cyc):
+        raise InputError(f"cycles = {params['cycles']!r} is not a whole number (allowed: 1..{MAX_CYCLES})")
     return LabTestInput(cat, str(params["clamp"]), str(params["pad"]),
                         None if k is None else k * 1e6, None if pre is None else pre * 1e3,
-                        1.0 if fac is None else fac, col, sleeper)
+                        1.0 if fac is None else fac, col, sleeper, 1 if cyc is None else int(cyc))
 
 
 def flat_outputs(summary: Mapping[str, Any]) -> dict[str, float]:

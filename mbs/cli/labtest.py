@@ -38,6 +38,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sleeper", default=None, choices=("rigid", "elastic"),
                         help="the sleeper block: rigid, or elastic (a rigid block on the bearing of fastening.toml "
                              "[sleeper]; displacements then relative to the block). Default: the recipe's")
+    parser.add_argument("--cycles", default=None, metavar="N",
+                        help="repeated loading: N load applications, unloading in between (friction keeps its "
+                             "slip); the outputs are at the last peak, the JSON's cycles list has every one (default 1)")
     add_out_arg(parser)
 
 
@@ -45,7 +48,7 @@ def options(args: argparse.Namespace) -> dict[str, str]:
     """The CLI options as the sweep_case parameter dictionary (strings, keys without dashes)."""
     p = {"category": args.category, "clamp": args.clamp, "pad": args.pad, "load-column": args.load_column}
     for key, val in (("lateral-stiffness-kN-mm", args.lateral), ("preload-kN", args.preload),
-                     ("pad-factor", args.pad_factor), ("sleeper", args.sleeper)):
+                     ("pad-factor", args.pad_factor), ("sleeper", args.sleeper), ("cycles", args.cycles)):
         if val is not None:
             p[key] = str(val)
     return p
@@ -76,6 +79,12 @@ def handler(args: argparse.Namespace) -> int:
     rows += [(f"guide plate {k} [kN]", f"{v / 1e3:.3f}") for k, v in ef.get("guide_plates_N", {}).items()]
     if "lateral_lumped_N" in ef:
         rows.append(("lumped lateral spring [kN]", f"{ef['lateral_lumped_N'] / 1e3:.3f}"))
+    if "cycles" in summary:
+        rows += [(f"cycle {c['cycle']}: head / foot lateral at peak [mm]",
+                  f"{c['rail_head_lateral_mm']:.3f} / {c['rail_foot_lateral_mm']:.3f}"
+                  + (f", residual {c['residual_rail_head_lateral_mm']:.3f} / {c['residual_rail_foot_lateral_mm']:.3f}"
+                     if "residual_rail_head_lateral_mm" in c else ""))
+                 for c in summary["cycles"][:3] + summary["cycles"][3:][-2:]]
     if "sleeper_block" in summary:
         blk = summary["sleeper_block"]
         rows += [("(displacements relative to the sleeper block)", ""),

@@ -45,6 +45,7 @@ class SolvedRail:
 
     seats : the seat force set; parts : per seat, element ranges by part (fastening.add_rail_seat)
     strips : per seat, its foot strips (None: the rbe2 seat interface)
+    cycles : per load application, (q at the peak, q after the following unloading or None for the last)
     """
 
     system: System
@@ -55,6 +56,7 @@ class SolvedRail:
     parts: tuple[dict[str, Any], ...]
     iterations: int
     strips: tuple[FootStrips | None, ...] = ()
+    cycles: tuple[tuple[np.ndarray, np.ndarray | None], ...] = ()
 
     def markers(self, q: np.ndarray | None = None) -> MarkerStates:
         qq = self.q if q is None else q
@@ -95,27 +97,34 @@ class SolvedRail:
         return out["force_N"], out["measure_m"]
 
 
+#: most load applications of a repeated loading (solve_rail_on_seats ``cycles``)
+MAX_CYCLES = 1000
 #: Newton steps below this share of the coordinates' size end a stage (round-off level)
 STEP_TOL = 1e-13
 
 
 def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, *, load_steps: int,
-            tol: float, max_iterations: int = 60) -> tuple[np.ndarray, int]:
-    """Static equilibrium ``Q(q; s) = 0`` for s = 1/n .. 1 by Newton with the tangent
-    ``K_other + seats.tangent(q)`` (K_other: the constant stiffness of the bodies and the other
-    force sets, by finite differences once); a stage that fails is halved (up to 8 times)."""
+            tol: float, max_iterations: int = 60, start: float = 0.0, end: float = 1.0) -> tuple[np.ndarray, int]:
+    """Static equilibrium ``Q(q; s) = 0`` for the load factor s stepping from ``start`` to ``end``
+    (n steps; 0 -> 1 loads, 1 -> 0 unloads) by Newton with the tangent ``K_other +
+    seats.tangent(q)`` (K_other: the constant stiffness of the bodies and the other force sets, by
+    finite differences once); a step that fails is halved (up to 8 times)."""
     n = system.n_v
     v0 = np.zeros(n)
-    total, s_done, ds, splits = 0, 0.0, 1.0 / load_steps, 0
-    while s_done < 1.0 - 1e-12:
-        s = min(1.0, s_done + ds)
+    total, t_done, dt, splits = 0, 0.0, 1.0 / load_steps, 0
+    while t_done < 1.0 - 1e-12:
+        t = min(1.0, t_done + dt)
+        s = start + (end - start) * t
         qt = q.copy()
         ok = False
         # the force scale of the residual test: the loads (and scaled preloads) this stage applies,
-        # Q(q; s) - Q(q; 0), and the unscaled forces, from the stage's start (once per stage)
+        # Q(q; s) - Q(q; 0) (and, unloading, those it takes away), and the unscaled forces, from the
+        # stage's start (once per stage)
         Q0 = system.forces(0.0, q, v0, load_factor=0.0)
         scale = max(float(np.abs(system.forces(0.0, q, v0, load_factor=s) - Q0).max()),
                     float(np.abs(Q0).max()) * 1e-3, 1e-9)
+        if start != 0.0:
+            scale = max(scale, float(np.abs(system.forces(0.0, q, v0, load_factor=start) - Q0).max()))
         for _ in range(max_iterations):
             ev = system.evaluate(0.0, qt, v0, jacobian=False, load_factor=s)
             if np.abs(ev.Q).max() <= tol * scale:
@@ -136,22 +145,25 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
                 ok = True
                 break
         if ok:
-            q, s_done = qt, s
+            q, t_done = qt, t
         else:
             splits += 1
-            ds *= 0.5
+            dt *= 0.5
             if splits > 8:
                 raise SolverError(f"rail on seats: static equilibrium did not converge at load factor {s:.4g}")
     return q, total
 
 
 def _solve_stage(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, load_steps: int,
-                 tol: float) -> tuple[np.ndarray, int]:
-    """The quasi-Newton solution; where it fails (stick-slip or gap switching that the approximate
-    tangent does not follow), the multibody static solver with the finite-difference tangent."""
+                 tol: float, start: float = 0.0, end: float = 1.0) -> tuple[np.ndarray, int]:
+    """The quasi-Newton solution; where a loading stage (0 -> 1) fails (stick-slip or gap switching
+    that the approximate tangent does not follow), the multibody static solver with the
+    finite-difference tangent. An unloading stage has no such fallback (it ramps 0 -> 1 only)."""
     try:
-        return _static(system, seats, K_other, q, load_steps=load_steps, tol=tol)
+        return _static(system, seats, K_other, q, load_steps=load_steps, tol=tol, start=start, end=end)
     except SolverError:
+        if (start, end) != (0.0, 1.0):
+            raise
         r = static_equilibrium(system, 0.0, q, load_steps=4 * load_steps, tol=tol)
         return r.q, r.iterations
 
@@ -159,7 +171,7 @@ def _solve_stage(system: System, seats: SeatForces, K_other: np.ndarray, q: np.n
 def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: FasteningSetup,
                         loads: Sequence[RailLoad], *, load_steps: int = 4, tol: float = 1e-9,
                         supports: Sequence[str] | None = None, extra: Mapping[str, Any] | None = None,
-                        seat_strips: Sequence[Sequence[str]] | None = None) -> SolvedRail:
+                        seat_strips: Sequence[Sequence[str]] | None = None, cycles: int = 1) -> SolvedRail:
     """Static equilibrium of the rail in ``body_file`` on rail seats at ``seat_interfaces`` under ``loads``.
 
     supports : the sleeper-side marker of every seat (e.g. ``"sleeper_3.seat"``); default a ground
@@ -168,7 +180,13 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     seat_strips : per seat, the names of its foot-strip interfaces from the gauge side (y < 0) to the
         field side (the foot flange free to bend, fastening.FootStrips); the seat_interfaces are
         then only labels. None: every seat element on the seat interface (rbe2, a rigid foot).
+    cycles : load applications (>= 1); from the second on, the loads are taken off (1 -> 0) and put
+        on again (0 -> 1), the friction elements keeping their slip from one half-cycle to the next
+        (repeated loading, EN 13146-4): q is the last peak, ``SolvedRail.cycles`` every peak and
+        the unloaded state after it.
     """
+    if not (isinstance(cycles, int) and 1 <= cycles <= MAX_CYCLES):
+        raise InputError(f"cycles = {cycles!r}: give a whole number of load applications, 1..{MAX_CYCLES}")
     if seat_strips is not None and len(seat_strips) != len(seat_interfaces):
         raise InputError(f"{len(seat_strips)} strip lists for {len(seat_interfaces)} rail seats")
     anchor = [name if seat_strips is None else seat_strips[i][0] for i, name in enumerate(seat_interfaces)]
@@ -238,4 +256,13 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     seats.preload_scaled = False
     stage2 = System(base.groups, [seats, *others, *load_sets], base.constraints, np.zeros(3), "loaded")
     q2, it2 = _solve_stage(stage2, seats, K_other, q1, load_steps, tol) if load_sets else (q1, 0)
-    return SolvedRail(stage2, q0, q1, q2, seats, tuple(parts), it1 + it2, tuple(strips_all))
+    history: list[tuple[np.ndarray, np.ndarray | None]] = []
+    for _ in range(1, cycles if load_sets else 1):
+        seats.commit(stage2.marker_states(q2, v0))
+        qu, itu = _solve_stage(stage2, seats, K_other, q2, load_steps, tol, start=1.0, end=0.0)
+        seats.commit(stage2.marker_states(qu, v0))
+        history.append((q2, qu))
+        q2, itl = _solve_stage(stage2, seats, K_other, qu, load_steps, tol)
+        it2 += itu + itl
+    history.append((q2, None))
+    return SolvedRail(stage2, q0, q1, q2, seats, tuple(parts), it1 + it2, tuple(strips_all), tuple(history))

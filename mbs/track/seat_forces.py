@@ -174,13 +174,14 @@ class SeatForces(ForceSet):
     def forces(self, m: np.ndarray, load_factor: float = 1.0) -> np.ndarray:
         """(N,) element forces [N] at measures m (N,)."""
         f = self.pad_forces(m)
+        fr = self._is["friction"]
+        # the friction limit's normal force: the pad forces alone (before the other laws fill f)
+        N = self.group_normal(f)[self.group[fr]] if fr.any() else None
         lin = self._is["linear"]
         f[lin] = load_factor * self.F0[lin] + self.k[lin] * m[lin]
         gap = self._is["gap"]
         f[gap] = np.where(m[gap] > self.g0[gap], self.k[gap] * (m[gap] - self.g0[gap]), 0.0)
-        fr = self._is["friction"]
-        if fr.any():
-            N = self.group_normal(f)[self.group[fr]]
+        if N is not None:
             lim = self.mu[fr] * self.w[fr] * np.maximum(N, 0.0)
             el = self.k[fr] * (m[fr] - self.slip[fr])
             f[fr] = np.clip(el, -lim, lim) + REGULARIZATION * el
