@@ -222,3 +222,28 @@ def test_interfaces_that_cannot_hold_the_body(bar) -> None:
         build_coupling(X, [make_interface("line", "rbe3", X, np.concatenate([edge, mesh.node_sets["x1"][:0]]))])
     with pytest.raises(InputError, match="exactly one of n_modes"):
         craig_bampton(fe.K, fe.M, build_coupling(X, [a]), n_modes=2, cutoff_hz=100.0)
+
+
+def test_blocked_solves_and_projection_match_one_block(bar, monkeypatch) -> None:
+    """The constraint modes are solved and projected a few columns at a time (bounded temporaries
+    for long bodies): with blocks of 4 columns (rbe2, rbe3 and nodal interfaces: sparse loads in the
+    eliminated columns, unit values in the constrained ones) a Guyan reduction equals the one-block
+    result to round-off; with fixed-interface modes the Krylov modes (converged to BLOCK_TOL)
+    differ only far below it."""
+    import cadfem.reduce.constrained as con
+    import cadfem.reduce.reduction as red
+
+    mesh, fe = bar
+    c = build_coupling(mesh.nodes, _interfaces(mesh))
+    assert c.n_boundary > 8
+    one = {m: craig_bampton(fe.K, fe.M, c, n_modes=m, residual_vectors=m > 0) for m in (0, 4)}
+    monkeypatch.setattr(con, "SOLVE_BLOCK", 4)
+    monkeypatch.setattr(red, "PROJECT_BLOCK", 4)
+    nb = c.n_boundary
+    for m, tol in ((0, 1e-12), (4, 1e-8)):
+        blocked = craig_bampton(fe.K, fe.M, c, n_modes=m, residual_vectors=m > 0)
+        for a, b in ((one[m].K, blocked.K), (one[m].M, blocked.M)):
+            assert np.abs(a - b).max() <= tol * np.abs(a).max()
+        # the constraint modes themselves (the modal columns are Krylov vectors: BLOCK_TOL)
+        a, b = one[m].basis[:, :nb], blocked.basis[:, :nb]
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()

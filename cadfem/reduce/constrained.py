@@ -47,6 +47,8 @@ BLOCK_TOL = 1e-5
 PROOF_TOL = 1e-2
 #: constrained problems with at most this many free DOFs are solved densely
 DENSE_LIMIT = 800
+#: right-hand sides per factorized solve in ConstrainedSolver.solve (bounds its temporaries)
+SOLVE_BLOCK = 64
 #: Gram eigenvalues below this fraction of the largest drop a column as dependent
 DEPENDENT_RTOL = 1e-20
 
@@ -101,7 +103,13 @@ class ConstrainedSolver:
         self.backend = self.factor.backend
         self.Z = Z
         self.n_solves = 0
-        self.Y = self._solve_raw(self.C.T.toarray()) if nc else np.zeros((self.n, 0))
+        self.Y = np.zeros((self.n, 0))
+        if nc:  # Y = K_p^-1 C^T, SOLVE_BLOCK columns at a time (C^T is sparse; Y is (n, nc) dense)
+            Ct = self.C.T.tocsc()
+            self.Y = np.empty((self.n, nc))
+            for j0 in range(0, nc, SOLVE_BLOCK):
+                j1 = min(nc, j0 + SOLVE_BLOCK)
+                self.Y[:, j0:j1] = self._solve_raw(Ct[:, j0:j1].toarray())
         if nc or r:
             CY = np.asarray(self.C @ self.Y)
             CZ = np.asarray(self.C @ Z)
@@ -130,9 +138,28 @@ class ConstrainedSolver:
         self.n_solves += 1 if g.ndim == 1 else g.shape[1]
         return self.factor.solve(g)
 
-    def solve(self, f: np.ndarray, e: np.ndarray | None = None) -> np.ndarray:
-        """x of (1): f (n,) or (n, m) loads; e (nc,) or (nc, m) constraint values (None = 0)."""
-        f = np.asarray(f, dtype=np.float64)
+    def solve(self, f: np.ndarray | sp.spmatrix, e: np.ndarray | None = None) -> np.ndarray:
+        """x of (1): f (n,) or (n, m) loads (dense, or sparse: densified block by block); e (nc,)
+        or (nc, m) constraint values (None = 0).
+
+        Many right-hand sides are solved SOLVE_BLOCK columns at a time into one (n, m) result, so
+        that the temporaries of a solve (the factor's output, the constraint corrections) stay
+        (n, SOLVE_BLOCK): a long body's constraint modes would otherwise hold several (n, m) copies.
+        """
+        m = f.shape[1] if f.ndim == 2 else 0
+        if m <= SOLVE_BLOCK and not sp.issparse(f):
+            return self._solve_block(np.asarray(f, dtype=np.float64), e)
+        if m == 0:
+            return self._solve_block(np.asarray(f.toarray()).ravel(), e)
+        out = np.empty((self.n, m))
+        fc = sp.csc_matrix(f) if sp.issparse(f) else None
+        for j0 in range(0, m, SOLVE_BLOCK):
+            j1 = min(m, j0 + SOLVE_BLOCK)
+            fb = fc[:, j0:j1].toarray() if fc is not None else np.asarray(f[:, j0:j1], dtype=np.float64)
+            out[:, j0:j1] = self._solve_block(fb, None if e is None else e[:, j0:j1])
+        return out
+
+    def _solve_block(self, f: np.ndarray, e: np.ndarray | None = None) -> np.ndarray:
         xf = self._solve_raw(f)
         if self._lu is None:
             return xf

@@ -83,15 +83,19 @@ def inertia_invariants(nodes: np.ndarray, M: sp.spmatrix, shapes: np.ndarray, Ke
         raise InputError(f"shapes must have shape ({3 * n}, ne), got {S.shape}")
     m = scalar_mass(M)
     mass, s, J0 = rigid_invariants(x0, m)
-    Sk = [S[k::3] for k in range(3)]  # (n, ne) each
-    mS = [np.asarray(m @ Sk[k]) for k in range(3)]
+    Sk = [S[k::3] for k in range(3)]  # (n, ne) each (views)
     m1 = np.asarray(m @ np.ones(n))
     Ct = np.stack([m1 @ Sk[k] for k in range(3)])
-    Ibar = np.stack([np.stack([x0[:, k] @ mS[l] for l in range(3)]) for k in range(3)])
-    Sbar = np.empty((3, 3, S.shape[1], S.shape[1]))
-    for k in range(3):
-        for l in range(k, 3):
-            Sbar[k, l] = Sk[k].T @ mS[l]
+    ne = S.shape[1]
+    Ibar = np.empty((3, 3, ne))
+    Sbar = np.empty((3, 3, ne, ne))
+    for l in range(3):  # one (n, ne) product m S_l at a time (a long body's shapes are large)
+        mS = np.asarray(m @ Sk[l])
+        for k in range(3):
+            Ibar[k, l] = x0[:, k] @ mS
+        for k in range(l + 1):
+            Sbar[k, l] = Sk[k].T @ mS
+        del mS
     for k in range(3):
         Sbar[k, k] = 0.5 * (Sbar[k, k] + Sbar[k, k].T)
         for l in range(k + 1, 3):

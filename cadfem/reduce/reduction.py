@@ -94,9 +94,18 @@ class CraigBamptonResult:
         return np.sqrt(np.maximum(self.omega2, 0.0)) / (2.0 * np.pi)
 
 
+#: basis columns per block of :func:`project` (bounds the (n, block) temporary A P)
+PROJECT_BLOCK = 64
+
+
 def project(P: np.ndarray, A: sp.spmatrix | np.ndarray) -> np.ndarray:
-    """Symmetric P^T A P (nr, nr) of a symmetric (n, n) matrix and a basis P (n, nr)."""
-    R = P.T @ np.asarray(A @ P)
+    """Symmetric P^T A P (nr, nr) of a symmetric (n, n) matrix and a basis P (n, nr), A P formed
+    PROJECT_BLOCK columns at a time."""
+    nr = P.shape[1]
+    R = np.empty((nr, nr))
+    for j0 in range(0, nr, PROJECT_BLOCK):
+        j1 = min(nr, j0 + PROJECT_BLOCK)
+        R[:, j0:j1] = P.T @ np.asarray(A @ P[:, j0:j1])
     return 0.5 * (R + R.T)
 
 
@@ -182,8 +191,8 @@ def craig_bampton(
         K_II, M_II = Kx, Mx
     else:  # T^T K T is symmetric up to round-off: make it exact
         K_II, M_II = (_symmetric_part(A[:nI, :nI]) for A in (Kx, Mx))
-    K_IE = Kx[:nI, nI:].toarray()
-    M_IE = Mx[:nI, nI:].tocsr()  # sparse: only the few columns of the eliminated boundary DOFs
+    K_IE = Kx[:nI, nI:].tocsc()  # sparse: only the columns of the eliminated boundary DOFs
+    M_IE = Mx[:nI, nI:].tocsr()
     del Kx, Mx  # a large body's peak memory: keep only the interior blocks from here on
     t["transform_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
@@ -197,12 +206,14 @@ def craig_bampton(
     t["factorize_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     nb = coupling.n_boundary
-    R = np.zeros((nI, nb))
-    R[:, coupling.eliminated] = -K_IE
+    # loads of unit boundary displacements: -K_IE in the eliminated columns (sparse; the solve
+    # densifies it block by block), unit constraint values in the rbe3 ones
+    Rc = sp.coo_matrix(K_IE)
+    R = sp.csc_matrix((-Rc.data, (Rc.row, np.asarray(coupling.eliminated)[Rc.col])), shape=(nI, nb))
     E = np.zeros((coupling.n_constrained, nb))
     E[np.arange(coupling.n_constrained), coupling.constrained] = 1.0
     Psi = solver.solve(R, E)
-    del R, E, K_IE  # (nI, nb) dense blocks: a large body's peak memory is a handful of these
+    del R, Rc, E, K_IE
     V = None
     if n_modes != 0 or residual_vectors:
         # inertia loads of unit boundary accelerations on the interior, and their static response
