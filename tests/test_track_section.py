@@ -156,6 +156,28 @@ def test_cli_track_section_and_prudhomme(fake_long_body, monkeypatch, tmp_path):
                           "--out", str(tmp_path)]) == 2
 
 
+def test_cli_compare_lab(fake_long_body, fake_lab_body, monkeypatch, tmp_path):  # noqa: F811
+    """--compare-lab: the JSON holds the lab test of the scenario's category (limit-E -> E) with the
+    same fastening options, equal to a separate labtest run, and the difference lab - track."""
+    import json
+
+    import pipeline
+    from mbs.analyses import labtest, track_section
+
+    monkeypatch.setattr(track_section, "long_rail_body", fake_long_body)
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
+    common = ["--clamp", "skl21", "--pad", "zw687", "--lateral-stiffness-kN-mm", "70", "--preload-kN", "18"]
+    assert pipeline.main(["track-section", "--scenario", "limit-E", *common, "--compare-lab",
+                          "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "track-section-limit-E-skl21-zw687.json").read_text())
+    assert pipeline.main(["labtest", "--category", "E", *common, "--out", str(tmp_path)]) == 0
+    lab = json.loads((tmp_path / "labtest-E-skl21-zw687.json").read_text())
+    cmp = data["lab_vs_track"]
+    assert cmp["lab_mm"] == pytest.approx(lab["rail_head_lateral_mm"], rel=1e-12)
+    assert cmp["track_mm"] == pytest.approx(data["rail_head_lateral_mm"], rel=1e-12)
+    assert cmp["delta_mm"] == pytest.approx(cmp["lab_mm"] - cmp["track_mm"], abs=1e-12)
+
+
 def test_flexible_foot_in_the_track(short_track_body, short_rbe2_body):
     """The strips (default) against rigid rbe2 seats on the same 4.2 m rail: the head moves more when
     the foot flange bends, as in the lab test (the loaded seat's pad resultant differs by about 5 %
