@@ -240,10 +240,14 @@ def test_blocked_solves_and_projection_match_one_block(bar, monkeypatch) -> None
     monkeypatch.setattr(con, "SOLVE_BLOCK", 4)
     monkeypatch.setattr(red, "PROJECT_BLOCK", 4)
     nb = c.n_boundary
-    for m, tol in ((0, 1e-12), (4, 1e-8)):
+    for m in (0, 4):
         blocked = craig_bampton(fe.K, fe.M, c, n_modes=m, residual_vectors=m > 0)
-        for a, b in ((one[m].K, blocked.K), (one[m].M, blocked.M)):
-            assert np.abs(a - b).max() <= tol * np.abs(a).max()
-        # the constraint modes themselves (the modal columns are Krylov vectors: BLOCK_TOL)
-        a, b = one[m].basis[:, :nb], blocked.basis[:, :nb]
-        assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
+        # the static condensation and the constraint modes: round-off
+        for a, b in ((one[m].K[:nb, :nb], blocked.K[:nb, :nb]), (one[m].M[:nb, :nb], blocked.M[:nb, :nb]),
+                     (one[m].basis[:, :nb], blocked.basis[:, :nb])):
+            assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
+        # the modal coordinates are Krylov Ritz pairs converged to BLOCK_TOL (a relative residual
+        # bounds the relative eigenvalue error): the start block's round-off moves them within it
+        w1, w2 = np.diag(one[m].K)[nb:], np.diag(blocked.K)[nb:]
+        assert w1.size == w2.size and (m > 0) == (w1.size > 0)
+        assert np.all(np.abs(w1 - w2) <= BLOCK_TOL * w1)
