@@ -137,10 +137,9 @@ def test_cli_track_section_and_prudhomme(fake_long_body, monkeypatch, tmp_path):
     import json
 
     import pipeline
-    from mbs.analyses import track_section, track_sleepers
+    from mbs.analyses import track_section
 
     monkeypatch.setattr(track_section, "long_rail_body", fake_long_body)
-    monkeypatch.setattr(track_sleepers, "long_rail_body", fake_long_body)
     assert pipeline.main(["track-section", "--scenario", "limit-C", "--clamp", "skl21", "--pad", "zw700",
                           "--lateral-stiffness-kN-mm", "70", "--out", str(tmp_path)]) == 0
     data = json.loads((tmp_path / "track-section-limit-C-skl21-zw700.json").read_text())

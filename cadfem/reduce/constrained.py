@@ -81,6 +81,19 @@ def _grow(T: np.ndarray, col: np.ndarray) -> np.ndarray:
     return out
 
 
+def _by_column_blocks(f: np.ndarray | sp.spmatrix, n: int, solve) -> np.ndarray:
+    """(n, m) result of ``solve(f_block (n, b) dense, j0, j1)`` over SOLVE_BLOCK-column blocks of the
+    (n, m) right-hand sides f (dense, or sparse: densified one block at a time)."""
+    fc = sp.csc_matrix(f) if sp.issparse(f) else None
+    m = f.shape[1]
+    out = np.empty((n, m))
+    for j0 in range(0, m, SOLVE_BLOCK):
+        j1 = min(m, j0 + SOLVE_BLOCK)
+        fb = fc[:, j0:j1].toarray() if fc is not None else np.asarray(f[:, j0:j1], dtype=np.float64)
+        out[:, j0:j1] = solve(fb, j0, j1)
+    return out
+
+
 class ConstrainedSolver:
     """Exact solution operator of (1) (module docstring).
 
@@ -103,13 +116,8 @@ class ConstrainedSolver:
         self.backend = self.factor.backend
         self.Z = Z
         self.n_solves = 0
-        self.Y = np.zeros((self.n, 0))
-        if nc:  # Y = K_p^-1 C^T, SOLVE_BLOCK columns at a time (C^T is sparse; Y is (n, nc) dense)
-            Ct = self.C.T.tocsc()
-            self.Y = np.empty((self.n, nc))
-            for j0 in range(0, nc, SOLVE_BLOCK):
-                j1 = min(nc, j0 + SOLVE_BLOCK)
-                self.Y[:, j0:j1] = self._solve_raw(Ct[:, j0:j1].toarray())
+        # Y = K_p^-1 C^T (n, nc) dense, from the sparse C^T block by block
+        self.Y = _by_column_blocks(self.C.T.tocsc(), self.n, lambda fb, j0, j1: self._solve_raw(fb))
         if nc or r:
             CY = np.asarray(self.C @ self.Y)
             CZ = np.asarray(self.C @ Z)
@@ -146,18 +154,9 @@ class ConstrainedSolver:
         that the temporaries of a solve (the factor's output, the constraint corrections) stay
         (n, SOLVE_BLOCK): a long body's constraint modes would otherwise hold several (n, m) copies.
         """
-        m = f.shape[1] if f.ndim == 2 else 0
-        if m <= SOLVE_BLOCK and not sp.issparse(f):
+        if not sp.issparse(f) and (f.ndim == 1 or f.shape[1] <= SOLVE_BLOCK):
             return self._solve_block(np.asarray(f, dtype=np.float64), e)
-        if m == 0:
-            return self._solve_block(np.asarray(f.toarray()).ravel(), e)
-        out = np.empty((self.n, m))
-        fc = sp.csc_matrix(f) if sp.issparse(f) else None
-        for j0 in range(0, m, SOLVE_BLOCK):
-            j1 = min(m, j0 + SOLVE_BLOCK)
-            fb = fc[:, j0:j1].toarray() if fc is not None else np.asarray(f[:, j0:j1], dtype=np.float64)
-            out[:, j0:j1] = self._solve_block(fb, None if e is None else e[:, j0:j1])
-        return out
+        return _by_column_blocks(f, self.n, lambda fb, j0, j1: self._solve_block(fb, None if e is None else e[:, j0:j1]))
 
     def _solve_block(self, f: np.ndarray, e: np.ndarray | None = None) -> np.ndarray:
         xf = self._solve_raw(f)

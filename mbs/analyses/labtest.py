@@ -20,11 +20,10 @@ their analyses through :mod:`mbs.track.params`.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -40,7 +39,12 @@ from mbs.track.data.study_tables import (
 )
 from mbs.track.fastening import FasteningSetup
 from mbs.track.params import clamp_figures, guide_plate_stiffness
-from mbs.track.recipe import RECIPES_DIR, FasteningRecipe, load_fastening_recipe
+from mbs.track.recipe import (
+    RECIPES_DIR,
+    SLEEPERS,
+    FasteningRecipe,
+    load_fastening_recipe,
+)
 
 CATEGORIES = tuple(EN13481_2_LOAD_CASES)
 LOAD_COLUMNS = ("low", "high", "auto")
@@ -56,8 +60,6 @@ STRIP_INTERFACES = ("strip_1", "strip_2", "strip_3", "strip_4")
 SUPPORTS = ("strips", "rbe2")
 #: accepted ranges of the numeric options (SI)
 PAD_FACTOR_RANGE = (0.05, 20.0)
-#: the sleeper block under the rail seat (fastening.toml [sleeper]; `labtest --sleeper`)
-SLEEPERS = ("rigid", "elastic")
 #: the elastic block's body name and the rail seat's reference point (rail frame [m]:
 #: rail_labtest.toml interfaces.points.seat, x = 0.3 m, on the foot underside at y = 0)
 BLOCK = "block"
@@ -163,17 +165,17 @@ def make_setup(inp: LabTestInput, recipe: FasteningRecipe | None = None, *, resu
         raise InputError(f"unknown category {inp.category!r}; valid categories: {', '.join(CATEGORIES)}")
     if inp.load_column not in LOAD_COLUMNS:
         raise InputError(f"load column {inp.load_column!r}; valid: {', '.join(LOAD_COLUMNS)}")
+    if inp.sleeper is not None and inp.sleeper not in SLEEPERS:
+        raise InputError(f"sleeper = {inp.sleeper!r}; valid: {', '.join(SLEEPERS)}")
     return fastening_setup(inp.clamp, inp.pad, lateral_stiffness_N_per_m=inp.lateral_stiffness_N_per_m,
                            preload_N=inp.preload_N, pad_factor=inp.pad_factor, recipe=recipe,
                            results_dir=results_dir, cache_dir=cache_dir)
 
 
 def sleeper_kind(inp: LabTestInput, recipe: FasteningRecipe) -> str:
-    """``rigid`` or ``elastic``: the input's choice, else the recipe's ``[sleeper] default``."""
-    v = inp.sleeper if inp.sleeper is not None else str(recipe.get("sleeper", "default"))
-    if v not in SLEEPERS:
-        raise InputError(f"sleeper = {v!r}; valid: {', '.join(SLEEPERS)}")
-    return v
+    """``rigid`` or ``elastic``: the input's choice (checked by :func:`make_setup`), else the
+    recipe's ``[sleeper] default`` (checked by the recipe reader)."""
+    return inp.sleeper if inp.sleeper is not None else str(recipe.get("sleeper", "default"))
 
 
 @dataclass(frozen=True)
@@ -360,12 +362,12 @@ def cycle_table(sol: SolvedRail, setup: FasteningSetup, block: str | None = None
     keys = ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_rotation_deg")
     rows = []
     for i, (q_peak, q_off) in enumerate(sol.cycles, start=1):
-        peak = summarize(dataclasses.replace(sol, q=q_peak), setup, block=block)
+        peak = summarize(replace(sol, q=q_peak), setup, block=block)
         row: dict[str, Any] = {"cycle": i, **{k: peak[k] for k in keys},
                                "guide_plates_closed": sorted(k for k, v in peak["guide_plate_contact"].items() if v["closed"]),
                                "pad_shear_sliding": peak["element_forces"]["pad_shear_sliding"]}
         if q_off is not None:
-            off = summarize(dataclasses.replace(sol, q=q_off), setup, block=block)
+            off = summarize(replace(sol, q=q_off), setup, block=block)
             row.update({f"residual_{k}": off[k] for k in keys})
         rows.append(row)
     return rows
@@ -467,8 +469,6 @@ def input_from_options(params: Mapping[str, str]) -> LabTestInput:
     if cat not in CATEGORIES:
         raise InputError(f"category = {params['category']!r}; valid categories: {', '.join(CATEGORIES)}")
     sleeper = params.get("sleeper") or None
-    if sleeper is not None and sleeper not in SLEEPERS:
-        raise InputError(f"sleeper = {sleeper!r}; valid: {', '.join(SLEEPERS)}")
     cyc = _float(params, "cycles", 1, MAX_CYCLES)
     if cyc is not None and cyc != int(cyc):
         raise InputError(f"cycles = {params['cycles']!r} is not a whole number (allowed: 1..{MAX_CYCLES})")

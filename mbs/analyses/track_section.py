@@ -60,6 +60,20 @@ def track_support(recipe: Any) -> str:
     return v
 
 
+def track_body(setup: Any, body_file: Path | None = None, body_cache: Path | None = None) -> tuple[str, Path]:
+    """(seat support, rail body file) of a track section: ``[rail_foot] track_support`` of the
+    setup's recipe, and the given body or the 12.6 m body of that support from the body cache."""
+    support = track_support(setup.recipe)
+    if body_file is not None:
+        return support, Path(body_file)
+    return support, long_rail_body(body_cache, extra=STRIP_BODY_ARGS if support == "strips" else ())
+
+
+def seat_strips(support: str, n: int) -> list[list[str]] | None:
+    """The ``seat_strips`` argument of solve_rail_on_seats for n seats: their strip names, or None (rbe2)."""
+    return seat_strip_names(n) if support == "strips" else None
+
+
 def seat_strip_names(n: int) -> list[list[str]]:
     """Per seat 1..n, its foot-strip interfaces from the gauge side (``strip_a_i`` ... ``strip_d_i``)."""
     return [[f"{p}_{i}" for p in STRIP_POINTS] for i in range(1, n + 1)]
@@ -115,17 +129,12 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
         raise InputError(f"unknown scenario {scenario!r}; valid scenarios: {', '.join(SCENARIOS)}")
     setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
                             pad_factor=pad_factor, results_dir=results_dir, recipe=recipe)
-    support = track_support(setup.recipe)
-    if body_file is not None:
-        body = body_file
-    else:
-        body = long_rail_body(body_cache, extra=STRIP_BODY_ARGS if support == "strips" else ())
+    support, body = track_body(setup, body_file, body_cache)
     x, wheels = seat_layout(body)
     n = x.size
     seats = [f"seat_{i}" for i in range(1, n + 1)]
     loads = [wheel_load(scenario, s) for s in wheels]
-    sol = solve_rail_on_seats(body, seats, setup, loads,
-                              seat_strips=seat_strip_names(n) if support == "strips" else None)
+    sol = solve_rail_on_seats(body, seats, setup, loads, seat_strips=seat_strips(support, n))
     rec = setup.recipe
     gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m"))
     line = np.array([sol.point_displacement(f"rail.head_{i}", gauge)[1] for i in range(1, n + 1)])

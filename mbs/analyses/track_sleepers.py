@@ -25,7 +25,7 @@ import numpy as np
 
 from cadfem.errors import InputError
 from mbs.analyses.labtest import fastening_setup
-from mbs.analyses.track_section import STRIP_BODY_ARGS, long_rail_body, seat_layout, seat_strip_names, track_support
+from mbs.analyses.track_section import seat_layout, seat_strips, track_body
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.recipe import RECIPES_DIR
 
@@ -72,11 +72,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
                          f"and {10 * k_un / 1e6:g} kN/mm")
     setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
                             pad_factor=pad_factor, recipe=fastening_recipe)
-    support = track_support(setup.recipe)
-    if body_file is not None:
-        body = body_file
-    else:
-        body = long_rail_body(extra=STRIP_BODY_ARGS if support == "strips" else ())
+    support, body = track_body(setup, body_file)
     x, _ = seat_layout(body)
     n = x.size
     pitch = float(np.median(np.diff(x)))
@@ -116,8 +112,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
                 "type": "bushing", "a": f"ground.ballast_{i}", "b": f"sleeper_{i}.cm",
                 "stiffness": [kl, kl, kv, kv * L**2 / 12.0, kv * w**2 / 12.0, kl * w**2 / 12.0]}
         sol = solve_rail_on_seats(body, [f"seat_{i}" for i in range(1, n + 1)], setup, loads,
-                                  supports=supports, extra=extra,
-                                  seat_strips=seat_strip_names(n) if support == "strips" else None)
+                                  supports=supports, extra=extra, seat_strips=seat_strips(support, n))
         k_used = k_lat.copy()
         V = np.array([sol.point_displacement(f"sleeper_{i}.cm", (0, 0, 0))[2] for i in range(1, n + 1)]) * kv
         V = np.maximum(V, 0.0)
