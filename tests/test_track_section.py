@@ -32,6 +32,14 @@ def short_track_body(tmp_path_factory):
     return long_rail_body(tmp_path_factory.mktemp("track_bodies"), extra=(*STRIP_BODY_ARGS, "--length", "4.2"))
 
 
+@pytest.fixture(scope="session")
+def short_sleeper_body(tmp_path_factory):
+    """The flexible B 70 sleeper (Guyan to its rail seats and 8 soffit patches)."""
+    from mbs.analyses.track_sleepers import flexible_sleeper_body
+
+    return flexible_sleeper_body(tmp_path_factory.mktemp("sleeper_bodies"))
+
+
 @pytest.fixture()
 def fake_long_body(short_track_body, short_rbe2_body):
     """Stands in for track_section.long_rail_body: the short body of the asked interface set."""
@@ -96,9 +104,12 @@ def test_sleeper_track_prudhomme(short_track_body):
     for (pad, k), o in out.items():
         kl = np.array(o["line"]["sleeper_lateral_kN_mm"]) * 1e6
         assert kl.min() >= 21.3e6 * (1 - 1e-9) and kl.max() == pytest.approx(k, rel=1e-6)
-        # ballast lateral forces balance the applied lateral force
-        f = kl * np.array(o["line"]["sleeper_cm_lateral_mm"]) * 1e-3
+        # ballast lateral forces (k_l times the sleeper's displacement) balance the applied lateral force
+        f = kl * np.array(o["line"]["sleeper_ballast_lateral_mm"]) * 1e-3
         assert f.sum() == pytest.approx(o["lateral_force_kN"] * 1e3, rel=1e-6)
+        assert np.array(o["line"]["ballast_lateral_kN"]) * 1e3 == pytest.approx(f, rel=1e-9, abs=1e-6)
+        # the ballast carries the two wheel loads (the clamp preloads are internal)
+        assert sum(o["line"]["sleeper_vertical_kN"]) == pytest.approx(2 * o["wheel_load_kN"], rel=1e-6)
     pad_effect = abs(out[("zw1000", 40e6)]["rail_head_lateral_rel_sleeper_mm"]
                      - out[("zw687", 40e6)]["rail_head_lateral_rel_sleeper_mm"])
     sleeper_effect = abs(out[("zw687", 25e6)]["rail_head_lateral_rel_sleeper_mm"]
@@ -125,7 +136,7 @@ def test_sleeper_track_strips_against_rbe2(short_track_body, short_rbe2_body):
     assert rigid["foot_support"] == "rbe2" and soft["pad_factor"] == 0.5
     for o in (strips, rigid, soft):
         kl = np.array(o["line"]["sleeper_lateral_kN_mm"]) * 1e6
-        f = kl * np.array(o["line"]["sleeper_cm_lateral_mm"]) * 1e-3
+        f = kl * np.array(o["line"]["sleeper_ballast_lateral_mm"]) * 1e-3
         assert f.sum() == pytest.approx(o["lateral_force_kN"] * 1e3, rel=1e-6)
     assert strips["rail_head_lateral_rel_sleeper_mm"] > rigid["rail_head_lateral_rel_sleeper_mm"]
     assert soft["rail_head_lateral_rel_sleeper_mm"] > strips["rail_head_lateral_rel_sleeper_mm"]
@@ -195,3 +206,111 @@ def test_flexible_foot_in_the_track(short_track_body, short_rbe2_body):
     assert strips["rail_head_lateral_mm"] > rigid["rail_head_lateral_mm"]
     with pytest.raises(InputError, match="strip_a_1"):
         run_track_section("typical-C", "skl21", "zw700", lateral_stiffness_N_per_m=LUMPED, body_file=short_rbe2_body)
+
+
+def test_flexible_sleepers_under_both_rails(short_track_body, short_sleeper_body):
+    """Flexible B 70 sleepers under both rails (the left rail the same body turned 180 deg): the
+    ballast carries the lateral force and all four wheel loads; the concrete sleeper is stiff
+    beside the ballast, so the head moves relative to the sleeper about as on the rigid
+    half-sleepers (within 5 %); the gauge widens by both rails' outward motion."""
+    from mbs.analyses.track_sleepers import run_track_sleepers
+
+    kw = {"lateral_stiffness_N_per_m": LUMPED, "body_file": short_track_body}
+    flex = run_track_sleepers("skl21", "zw687", sleepers="flexible", sleeper_body=short_sleeper_body, **kw)
+    rigid = run_track_sleepers("skl21", "zw687", sleepers="rigid", **kw)
+    assert flex["sleepers"] == "flexible" and rigid["sleepers"] == "rigid"
+    line = flex["line"]
+    assert sum(line["ballast_lateral_kN"]) == pytest.approx(flex["lateral_force_kN"], rel=1e-6)
+    assert sum(line["sleeper_vertical_kN"]) == pytest.approx(4 * flex["wheel_load_kN"], rel=1e-6)
+    kl = np.array(line["sleeper_lateral_kN_mm"])
+    assert kl.min() >= 21.3 * (1 - 1e-9) and kl.max() == pytest.approx(40.0, rel=1e-6)
+    assert flex["rail_head_lateral_rel_sleeper_mm"] == pytest.approx(rigid["rail_head_lateral_rel_sleeper_mm"],
+                                                                     rel=0.05)
+    gw = np.array(line["rail_head_lateral_mm"]) + np.array(line["left_rail_head_outward_mm"])
+    assert np.array(line["gauge_widening_mm"]) == pytest.approx(gw, abs=1e-12)
+    assert flex["gauge_widening_max_mm"] == pytest.approx(gw.max(), abs=1e-12)
+
+
+def test_flexible_sleepers_symmetric_without_lateral_force(short_track_body, short_sleeper_body, tmp_path):
+    """With no lateral force (alpha = 0) the track is symmetric about its centre plane: the left
+    rail moves outward exactly as the right one at every sleeper (this checks the turned rail's
+    placement and its seats' axes), and the ballast takes no net lateral force."""
+    from mbs.analyses.track_sleepers import SLEEPER_RECIPE, run_track_sleepers
+
+    rec = tmp_path / "track_sleepers.toml"
+    text = SLEEPER_RECIPE.read_text()
+    assert "\nalpha = 1.0" in text
+    rec.write_text(text.replace("\nalpha = 1.0", "\nalpha = 0.0"))
+    out = run_track_sleepers("skl21", "zw687", body_file=short_track_body, sleepers="flexible",
+                             sleeper_body=short_sleeper_body, recipe=rec)
+    right, left = np.array(out["line"]["rail_head_lateral_mm"]), np.array(out["line"]["left_rail_head_outward_mm"])
+    assert np.abs(right).max() > 1e-3  # the wheel loads spread the rails (head rolls outward)
+    assert left == pytest.approx(right, rel=1e-6, abs=1e-9)
+    assert np.abs(out["line"]["ballast_lateral_kN"]).max() < 1e-6
+    assert sum(out["line"]["sleeper_vertical_kN"]) == pytest.approx(4 * out["wheel_load_kN"], rel=1e-6)
+
+
+def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_body):
+    """Geometry of the flexible track: every rail seat of both rails starts on its sleeper's seat
+    marker, with the same axes (x along the rail, y to that rail's field side, z down); the
+    clamps' preloads alone (internal forces) leave the ballast unloaded."""
+    from mbs.analyses.labtest import fastening_setup
+    from mbs.analyses.track_section import seat_layout
+    from mbs.analyses.track_sleepers import sleeper_recipe
+    from mbs.track.assembly import solve_rail_on_seats
+    from mbs.track.recipe import load_fastening_recipe
+    from mbs.track.sleepers import ballast_loads, sleeper_track
+
+    setup = fastening_setup("skl21", "zw687", lateral_stiffness_N_per_m=LUMPED,
+                            recipe=load_fastening_recipe(overrides={"rail_foot.track_support": "rbe2"}))
+    x, _ = seat_layout(short_rbe2_body)
+    n = x.size
+    track = sleeper_track("flexible", x, np.full(n, 30e6), sleeper_recipe(), setup.recipe.number("rail", "foot_z_m"),
+                          [f"seat_{i}" for i in range(1, n + 1)], None, short_rbe2_body, short_sleeper_body)
+    assert len(track.seat_interfaces) == len(track.supports) == 2 * n
+    sol = solve_rail_on_seats(short_rbe2_body, track.seat_interfaces, setup, [], supports=track.supports,
+                              extra=track.extra)
+    ms = sol.markers(sol.q0)
+    idx = sol.system.marker_index
+    for seat, sup in zip(track.seat_interfaces, track.supports):
+        rail = seat if "." in seat else f"rail.{seat}"
+        assert ms.pos[idx[sup]] == pytest.approx(ms.pos[idx[rail]], abs=1e-9)
+        assert ms.axes[idx[sup]] == pytest.approx(ms.axes[idx[rail]], abs=1e-12)
+    turned = ms.axes[idx["rail_left.seat_1"]]
+    assert turned == pytest.approx(np.diag([-1.0, -1.0, 1.0]), abs=1e-12)
+    V, H, _ = ballast_loads(track, sol)
+    assert np.abs(V).max() < 1e-3 and np.abs(H).max() < 1e-3  # [N]: preloads alone
+    # both rails sink on their pads alike
+    dz = [sol.point_displacement(f"rail.seat_{i}", (0, 0, 0))[2] for i in range(1, n + 1)]
+    dz_left = [sol.point_displacement(f"rail_left.seat_{n + 1 - i}", (0, 0, 0))[2] for i in range(1, n + 1)]
+    assert min(dz) > 0.0 and dz_left == pytest.approx(dz, rel=1e-6)
+
+
+def test_flexible_sleeper_bad_inputs(short_track_body, short_sleeper_body, tmp_path):
+    import pipeline
+    from mbs.analyses.track_sleepers import run_track_sleepers
+
+    with pytest.raises(InputError, match="rail_seat_1"):  # a rail body given as the sleeper
+        run_track_sleepers("skl21", "zw687", body_file=short_track_body, sleepers="flexible",
+                           sleeper_body=short_track_body)
+    with pytest.raises(InputError, match="rigid, flexible"):
+        run_track_sleepers("skl21", "zw687", body_file=short_track_body, sleepers="elastic")
+    assert pipeline.main(["track-section", "--scenario", "typical-C", "--clamp", "skl21", "--pad", "zw687",
+                          "--sleepers", "flexible", "--out", str(tmp_path)]) == 2
+
+
+def test_cli_prudhomme_flexible_sleepers(fake_long_body, short_sleeper_body, monkeypatch, tmp_path):
+    import json
+
+    import pipeline
+    from mbs.analyses import track_section
+
+    monkeypatch.setattr(track_section, "long_rail_body", fake_long_body)
+    assert pipeline.main(["track-section", "--scenario", "prudhomme", "--clamp", "skl21", "--pad", "zw687",
+                          "--lateral-stiffness-kN-mm", "70", "--sleepers", "flexible", "--sleeper-body",
+                          str(short_sleeper_body), "--out", str(tmp_path)]) == 0
+    pr = json.loads((tmp_path / "track-section-prudhomme-skl21-zw687.json").read_text())
+    assert pr["sleepers"] == "flexible" and len(pr["line"]["gauge_widening_mm"]) == 7
+    # the sleeper's own lateral motion carries both rails: the gauge widens by the two heads' motion
+    # relative to the sleeper, the loaded rail's plus the left rail's outward roll under its wheel
+    assert pr["gauge_widening_max_mm"] > pr["rail_head_lateral_rel_sleeper_mm"] > 0.0

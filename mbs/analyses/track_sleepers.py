@@ -17,19 +17,27 @@ the sleeper lateral displacements, the lateral sleeper stiffness and vertical lo
 
 from __future__ import annotations
 
+import hashlib
 import tomllib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+import cadfem.reduce
 from cadfem.errors import InputError
+from cadfem.recipe import RECIPE_DIR
 from mbs.analyses.labtest import fastening_setup
 from mbs.analyses.track_section import seat_layout, seat_strips, track_body
+from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.recipe import RECIPES_DIR
+from mbs.track.sleepers import SLEEPER_MODELS, ballast_loads, sleeper_track
 
 SLEEPER_RECIPE = RECIPES_DIR / "track_sleepers.toml"
+SLEEPER_MESH = RECIPE_DIR / "sleeper_B70.toml"
+#: the sleeper recipe has no [interfaces] table: these defaults pick its interfaces (cache key)
+DEFAULT_INTERFACES = Path(cadfem.reduce.__file__).resolve().parent / "default_interfaces.toml"
 
 
 def sleeper_recipe(path: Path = SLEEPER_RECIPE) -> dict[str, Any]:
@@ -37,6 +45,20 @@ def sleeper_recipe(path: Path = SLEEPER_RECIPE) -> dict[str, Any]:
         return tomllib.loads(Path(path).read_text())
     except (FileNotFoundError, tomllib.TOMLDecodeError) as exc:
         raise InputError(f"track recipe {path}: {exc}") from None
+
+
+def flexible_sleeper_args(recipe: Path = SLEEPER_MESH) -> list[str]:
+    """pipeline.py arguments of the flexible sleeper: a Guyan reduction to the rail seats and the
+    soffit patches (exact for the statics: every force acts at an interface)."""
+    return ["reduce", "sleeper", "--recipe", str(recipe), "--interfaces", "all", "--modes", "0",
+            "--no-residual-vectors", "--no-checks", "--no-mode-shapes"]
+
+
+def flexible_sleeper_body(cache_dir: Path | None = None, recipe: Path = SLEEPER_MESH) -> Path:
+    """The reduced B 70 sleeper (made once into the body cache, ``$MBS_BODY_CACHE``)."""
+    h = hashlib.sha256(Path(recipe).read_bytes() + DEFAULT_INTERFACES.read_bytes()).hexdigest()[:8]
+    return resolve_body_file(f"sleeper_{h}.fbody.h5", flexible_sleeper_args(recipe), Path.cwd(), cache_dir,
+                             f"sleeper body {recipe}")
 
 
 def prudhomme_lateral_N(axle_load_N: float, alpha: float = 1.0) -> float:
@@ -56,9 +78,14 @@ def _tributary(x: np.ndarray, centre: float, length: float, pitch: float) -> np.
 def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float | None = None,
                        lateral_stiffness_N_per_m: float | None = None, preload_N: float | None = None,
                        pad_factor: float = 1.0, body_file: Path | None = None,
-                       recipe: Path = SLEEPER_RECIPE, fastening_recipe: Any = None) -> dict[str, Any]:
+                       recipe: Path = SLEEPER_RECIPE, fastening_recipe: Any = None, sleepers: str | None = None,
+                       sleeper_body: Path | None = None) -> dict[str, Any]:
     """Solve the Prud'homme case on the track section with sleepers; JSON-ready summary.
 
+    sleepers : ``rigid`` (half-sleepers under the one rail) or ``flexible`` (reduced B 70 sleepers
+        under both rails, mbs/track/sleepers.py); None: the recipe's ``[sleeper] model``
+    sleeper_body : the reduced sleeper of the flexible model (default: made once into the body
+        cache, :func:`flexible_sleeper_body`)
     fastening_recipe : a FasteningRecipe (default: mbs/track/recipes/fastening.toml); its
         ``[rail_foot] track_support`` picks the seat model (4 foot strips or rbe2), and a given
         ``body_file`` must hold its interfaces
@@ -72,7 +99,13 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
                          f"and {10 * k_un / 1e6:g} kN/mm")
     setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
                             pad_factor=pad_factor, recipe=fastening_recipe)
+    kind = str(sl.get("model", "rigid")) if sleepers is None else sleepers
+    if kind not in SLEEPER_MODELS:
+        raise InputError(f"sleepers = {kind!r}; valid: {', '.join(SLEEPER_MODELS)} ({recipe} [sleeper] model)")
     support, body = track_body(setup, body_file)
+    sleeper_file = None
+    if kind == "flexible":
+        sleeper_file = Path(sleeper_body) if sleeper_body is not None else flexible_sleeper_body()
     x, _ = seat_layout(body)
     n = x.size
     pitch = float(np.median(np.diff(x)))
@@ -92,43 +125,35 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
             # lateral at the gauge point, vertical on the head top at the centre line
             T = np.cross([0.0, gy, gz], [0.0, F[1], 0.0])
             loads.append(RailLoad(f"head_{i}", tuple(F), tuple(T)))
-    h = float(sl["height_m"])
-    kv, L, w = float(bal["vertical_N_per_m"]), float(bal["length_m"]), float(bal["width_m"])
     foot = setup.recipe.number("rail", "foot_z_m")
+    seats = [f"seat_{i}" for i in range(1, n + 1)]
+    strips = seat_strips(support, n)
     k_lat = np.full(n, k_un)
-    supports = [f"sleeper_{i}.seat" for i in range(1, n + 1)]
-    sol = None
+    sol, track = None, None
     k_used = k_lat.copy()
     history = []
     for _ in range(int(bal.get("iterations", 6))):
-        extra = {"bodies": {}, "ground": {"markers": {}}, "forces": {}}
-        for i in range(1, n + 1):
-            extra["bodies"][f"sleeper_{i}"] = {
-                "type": "rigid", "mass_kg": float(sl["mass_kg"]), "inertia_kg_m2": list(sl["inertia_kg_m2"]),
-                "position_m": [float(x[i - 1]), 0.0, foot + 0.5 * h], "markers": {"seat": [0.0, 0.0, -0.5 * h]}}
-            extra["ground"]["markers"][f"ballast_{i}"] = {"position_m": [float(x[i - 1]), 0.0, foot + 0.5 * h]}
-            kl = float(k_lat[i - 1])
-            extra["forces"][f"ballast_{i}"] = {
-                "type": "bushing", "a": f"ground.ballast_{i}", "b": f"sleeper_{i}.cm",
-                "stiffness": [kl, kl, kv, kv * L**2 / 12.0, kv * w**2 / 12.0, kl * w**2 / 12.0]}
-        sol = solve_rail_on_seats(body, [f"seat_{i}" for i in range(1, n + 1)], setup, loads,
-                                  supports=supports, extra=extra, seat_strips=seat_strips(support, n))
+        track = sleeper_track(kind, x, k_lat, rec, foot, seats, strips, body, sleeper_file)
+        # the axles' other wheels (vertical) on the left rail, where it is modelled
+        other = [RailLoad(h, (0.0, 0.0, Q), (0.0, 0.0, 0.0))
+                 for i, h in enumerate(track.left_heads, start=1) if h is not None and i in (lead, trail)]
+        sol = solve_rail_on_seats(body, track.seat_interfaces, setup, [*loads, *other], supports=track.supports,
+                                  extra=track.extra, seat_strips=track.seat_strips)
         k_used = k_lat.copy()
-        V = np.array([sol.point_displacement(f"sleeper_{i}.cm", (0, 0, 0))[2] for i in range(1, n + 1)]) * kv
-        V = np.maximum(V, 0.0)
-        new = k_un + (k_lo - k_un) * V / max(V.max(), 1e-9)
+        V, Hb, ub = ballast_loads(track, sol)
+        Vp = np.maximum(V, 0.0)  # a lifted sleeper has the unloaded resistance
+        new = k_un + (k_lo - k_un) * Vp / max(Vp.max(), 1e-9)
         history.append(float(np.abs(new - k_lat).max()))
         if np.allclose(new, k_lat, rtol=1e-4):
             break
         k_lat = new
-    if sol is None:
+    if sol is None or track is None:
         raise InputError(f"{recipe}: [ballast] iterations must be >= 1")
     head = np.array([sol.point_displacement(f"rail.head_{i}", (0.0, gy, gz))[1] for i in range(1, n + 1)])
-    sleeper = np.array([sol.point_displacement(f"sleeper_{i}.seat", (0, 0, 0))[1] for i in range(1, n + 1)])
-    cm = np.array([sol.point_displacement(f"sleeper_{i}.cm", (0, 0, 0))[1] for i in range(1, n + 1)])
+    sleeper = np.array([sol.point_displacement(m, (0, 0, 0))[1] for m in track.seat_markers])
     rel = head - sleeper
-    return {
-        "clamp": setup.clamp.name, "pad": setup.pad.name, "foot_support": support,
+    out = {
+        "clamp": setup.clamp.name, "pad": setup.pad.name, "foot_support": support, "sleepers": kind,
         "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3, "pad_factor": setup.pad_factor,
         "lateral_force_kN": H / 1e3, "wheel_load_kN": Q / 1e3, "wheel_x_m": [float(x[lead - 1]), float(x[trail - 1])],
         "rail_head_lateral_rel_sleeper_mm": float(rel.max() * 1e3),
@@ -136,8 +161,15 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
         "sleeper_lateral_max_mm": float(sleeper.max() * 1e3),
         "line": {"x_m": x.tolist(), "rail_head_lateral_mm": (head * 1e3).tolist(),
                  "rail_head_rel_sleeper_mm": (rel * 1e3).tolist(), "sleeper_lateral_mm": (sleeper * 1e3).tolist(),
-                 "sleeper_cm_lateral_mm": (cm * 1e3).tolist(), "ballast_lateral_kN": (k_used * cm / 1e3).tolist(),
+                 "sleeper_ballast_lateral_mm": (ub * 1e3).tolist(), "ballast_lateral_kN": (Hb / 1e3).tolist(),
                  "sleeper_vertical_kN": (V / 1e3).tolist(), "sleeper_lateral_kN_mm": (k_used / 1e6).tolist()},
-        "fixed_point_changes_N_per_m": history,
+        "fixed_point_changes_N_per_m": history, "n_coordinates": int(sol.system.n_v),
         "sleeper_lateral_loaded_kN_mm": k_lo / 1e6,
     }
+    if kind == "flexible":
+        # the left rail's gauge point (offset in its own turned axes), + outward (-y); the gauge widens by both
+        left = -np.array([sol.point_displacement(h, (0.0, gy, gz))[1] for h in track.left_heads])
+        out["line"]["left_rail_head_outward_mm"] = (left * 1e3).tolist()
+        out["line"]["gauge_widening_mm"] = ((head + left) * 1e3).tolist()
+        out["gauge_widening_max_mm"] = float((head + left).max() * 1e3)
+    return out

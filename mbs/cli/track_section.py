@@ -30,6 +30,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sleeper-lateral-kN-mm", dest="sleeper_lateral", type=float, default=None, metavar="K",
                         help="prudhomme: lateral sleeper support of the most loaded sleeper [kN/mm] (25-40; "
                              "default mbs/track/recipes/track_sleepers.toml)")
+    parser.add_argument("--sleepers", default=None, choices=("rigid", "flexible"),
+                        help="prudhomme: rigid half-sleepers under the one rail, or reduced flexible B 70 sleepers "
+                             "under both rails (default: track_sleepers.toml [sleeper] model)")
+    parser.add_argument("--sleeper-body", dest="sleeper_body", type=Path, default=None, metavar="FILE.fbody.h5",
+                        help="prudhomme --sleepers flexible: the reduced sleeper (`pipeline.py reduce sleeper "
+                             "--interfaces all`; default: made once into the body cache)")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000")
     parser.add_argument("--lateral-stiffness-kN-mm", dest="lateral", default=None, metavar="K",
@@ -44,6 +50,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def handler(args: argparse.Namespace) -> int:
+    from cadfem.errors import InputError
     from mbs.analyses.labtest import _float
     from mbs.analyses.track_section import compare_with_lab, run_track_section
 
@@ -56,6 +63,11 @@ def handler(args: argparse.Namespace) -> int:
           "pad_factor": 1.0 if fac is None else fac}
     if args.scenario == "prudhomme":
         return _prudhomme(args, kw)
+    for opt, val in (("--sleepers", args.sleepers), ("--sleeper-body", args.sleeper_body),
+                     ("--sleeper-lateral-kN-mm", args.sleeper_lateral)):
+        if val is not None:
+            raise InputError(f"{opt} applies to --scenario prudhomme (the track with sleepers) only; "
+                             f"{args.scenario} is the rail on rigid sleepers")
     s = run_track_section(args.scenario, args.clamp, args.pad, **kw)
     if args.compare_lab:
         s["lab_vs_track"] = compare_with_lab(s, **kw)
@@ -85,10 +97,14 @@ def _prudhomme(args: argparse.Namespace, kw: dict) -> int:
 
     s = run_track_sleepers(args.clamp, args.pad, lateral_stiffness_N_per_m=kw["lateral_stiffness_N_per_m"],
                            preload_N=kw["preload_N"], pad_factor=kw["pad_factor"],
-                           sleeper_lateral_N_per_m=None if args.sleeper_lateral is None else args.sleeper_lateral * 1e6)
+                           sleeper_lateral_N_per_m=None if args.sleeper_lateral is None else args.sleeper_lateral * 1e6,
+                           sleepers=args.sleepers, sleeper_body=args.sleeper_body)
     rows = [("lateral force [kN] over 2 m / wheel load [kN]", f"{s['lateral_force_kN']:.1f} / {s['wheel_load_kN']:.0f}"),
             ("rail head lateral rel. sleeper, max [mm]", f"{s['rail_head_lateral_rel_sleeper_mm']:.3f}"),
             ("rail head lateral, max [mm]", f"{s['rail_head_lateral_mm']:.3f}"),
-            ("sleeper lateral, max [mm]", f"{s['sleeper_lateral_max_mm']:.3f}")]
+            ("sleeper lateral, max [mm]", f"{s['sleeper_lateral_max_mm']:.3f}"),
+            ("sleepers", s["sleepers"])]
+    if "gauge_widening_max_mm" in s:
+        rows.append(("gauge widening, max [mm]", f"{s['gauge_widening_max_mm']:.3f}"))
     return _report(args.out, f"track-section-prudhomme-{s['clamp']}-{s['pad'].lower()}.json", s, rows,
                    f"track-section prudhomme {s['clamp']} {s['pad']}")

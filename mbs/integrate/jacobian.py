@@ -55,8 +55,10 @@ class TangentJacobian:
         self.n_evaluations = 0
 
     def __call__(self, residual: Callable[[np.ndarray, np.ndarray], np.ndarray], q: np.ndarray, v: np.ndarray,
-                 central: bool = False, r0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """K (n_v, n_v), C (n_v, n_v) of ``residual(q, v)`` at (q, v)."""
+                 central: bool = False, r0: np.ndarray | None = None,
+                 velocity: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+        """K (n_v, n_v), C (n_v, n_v) of ``residual(q, v)`` at (q, v); ``velocity=False`` skips C
+        (None: statics, half the evaluations)."""
         sysm = self.system
         n = sysm.n_v
         scale = sysm.fd_scale(q)
@@ -66,9 +68,10 @@ class TangentJacobian:
             r0 = residual(q, v)
             self.n_evaluations += 1
         K = np.zeros((n, n))
-        C = np.zeros((n, n))
+        C = np.zeros((n, n)) if velocity else None
+        parts = (("q", K, eps_q), ("v", C, eps_v)) if velocity else (("q", K, eps_q),)
         for cols in self.colours:
-            for which, out, eps in (("q", K, eps_q), ("v", C, eps_v)):
+            for which, out, eps in parts:
                 d = np.zeros(n)
                 d[cols] = eps[cols]
                 if which == "q":

@@ -93,6 +93,7 @@ class System:
                 self._var_groups.append((g, self.q_slices[self.groups.index(g)], sl))
         self._ms = MarkerStates.empty(self.n_markers, self.width)
         self._ms_out: MarkerStates | None = None
+        self._ms_forces: MarkerStates | None = None
 
     # ------------------------------------------------------------------ layout
     def initial_state(self) -> tuple[np.ndarray, np.ndarray]:
@@ -156,7 +157,14 @@ class System:
     def forces(self, t: float, q: np.ndarray, v: np.ndarray, ms: MarkerStates | None = None,
                load_factor: float = 1.0) -> np.ndarray:
         """(n_v,) generalized forces Q: body terms and force elements (gravity and loads scaled by load_factor)."""
-        ms = self.marker_states(q, v) if ms is None else ms
+        if ms is None:
+            # a private workspace: forces() keeps no marker states, and the constant Jacobian rows
+            # of linear bodies are written once (finite-difference Jacobians call this per column)
+            if self._ms_forces is None:
+                self._ms_forces = MarkerStates.empty(self.n_markers, self.width)
+            ms = self._ms_forces
+            for g, qs, vs, k0 in zip(self.groups, self.q_slices, self.v_slices, self.k_offsets):
+                g.markers(q[qs], v[vs], ms, k0, vs.start)
         Q = np.empty(self.n_v)
         g_vec = self.gravity * load_factor
         for g, qs, vs in zip(self.groups, self.q_slices, self.v_slices):

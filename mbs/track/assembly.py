@@ -168,14 +168,23 @@ def _solve_stage(system: System, seats: SeatForces, K_other: np.ndarray, q: np.n
         return r.q, r.iterations
 
 
+def _rail_marker(name: str) -> str:
+    """``"body.interface"`` of a seat or load interface name (a bare name is on the body ``rail``)."""
+    return name if "." in name else f"rail.{name}"
+
+
 def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: FasteningSetup,
                         loads: Sequence[RailLoad], *, load_steps: int = 4, tol: float = 1e-9,
                         supports: Sequence[str] | None = None, extra: Mapping[str, Any] | None = None,
                         seat_strips: Sequence[Sequence[str]] | None = None, cycles: int = 1) -> SolvedRail:
     """Static equilibrium of the rail in ``body_file`` on rail seats at ``seat_interfaces`` under ``loads``.
 
-    supports : the sleeper-side marker of every seat (e.g. ``"sleeper_3.seat"``); default a ground
-        marker at the seat's initial frame (a rigid sleeper)
+    seat_interfaces, seat_strips and the loads' interfaces name interfaces of the body ``rail``
+    (made from ``body_file``), or of another body of ``extra`` as ``"body.interface"`` (a second
+    rail: the same file placed mirrored, mbs/track/sleepers.py)
+    supports : the sleeper-side marker of every seat (e.g. ``"sleeper_3.seat"``); its axes are the
+        seat's (x along the rail, y to the rail's field side, z down) and the elements act along
+        them; default a ground marker at the seat's initial frame (a rigid sleeper)
     extra : scenario tables merged in (``bodies``, ``ground.markers``, ``forces``): sleepers, ballast
     seat_strips : per seat, the names of its foot-strip interfaces from the gauge side (y < 0) to the
         field side (the foot flange free to bend, fastening.FootStrips); the seat_interfaces are
@@ -189,14 +198,14 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
         raise InputError(f"cycles = {cycles!r}: give a whole number of load applications, 1..{MAX_CYCLES}")
     if seat_strips is not None and len(seat_strips) != len(seat_interfaces):
         raise InputError(f"{len(seat_strips)} strip lists for {len(seat_interfaces)} rail seats")
-    anchor = [name if seat_strips is None else seat_strips[i][0] for i, name in enumerate(seat_interfaces)]
+    anchor = [_rail_marker(name if seat_strips is None else seat_strips[i][0]) for i, name in enumerate(seat_interfaces)]
     markers: dict[str, Any] = {} if supports is not None else {
-        f"seat_{i}": {"at": f"rail.{name}"} for i, name in enumerate(anchor)}
+        f"seat_{i}": {"at": name} for i, name in enumerate(anchor)}
     data: dict[str, Any] = {
         "scenario": {"name": "rail_on_seats"},
         "bodies": {"rail": {"type": "flexible_ground", "file": str(body_file)}},
         "ground": {"markers": markers},
-        "forces": {f"load_{i}": {"type": "load", "marker": f"rail.{ld.interface}", "force_N": list(ld.force_N),
+        "forces": {f"load_{i}": {"type": "load", "marker": _rail_marker(ld.interface), "force_N": list(ld.force_N),
                                  "torque_Nm": list(ld.torque_Nm), "frame": "global"} for i, ld in enumerate(loads)},
     }
     if supports is not None and len(supports) != len(seat_interfaces):
@@ -218,15 +227,17 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
         a = f"ground.seat_{i}" if supports is None else supports[i]
         if a not in base.marker_index:
             raise InputError(f"rail seat {name}: no support marker {a!r}")
-        names = [anchor[i]] if seat_strips is None else list(seat_strips[i])
-        missing = [n for n in names if f"rail.{n}" not in base.marker_index]
+        names = [anchor[i]] if seat_strips is None else [_rail_marker(n) for n in seat_strips[i]]
+        missing = [n for n in names if n not in base.marker_index]
         if missing:
             raise InputError(f"{body_file}: the rail body has no interface {', '.join(map(repr, missing))}")
-        ia, ib = base.marker_index[a], base.marker_index[f"rail.{names[0]}"]
+        ia, ib = base.marker_index[a], base.marker_index[names[0]]
         strips = None
         if seat_strips is not None:
-            idx = [base.marker_index[f"rail.{n}"] for n in names]
-            y_ref = np.array([ms0.pos[k][1] for k in idx])
+            idx = [base.marker_index[n] for n in names]
+            # lateral position in the seat's axes (y to the field side) from the rail's centre plane
+            origin = ms0.pos[base.marker_index[names[0].split(".")[0] + ".origin"]]
+            y_ref = np.array([ms0.axes[ia][:, 1] @ (ms0.pos[k] - origin) for k in idx])
             if len(idx) < 2 or np.any(np.diff(y_ref) <= 0.0):
                 raise InputError(f"rail seat {name}: give >= 2 foot strips ordered from y < 0 to y > 0 "
                                  f"(reference y: {', '.join(f'{v * 1e3:.1f}' for v in y_ref)} mm)")
@@ -242,7 +253,7 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
         raise InputError("rail on seats: joints are not supported (supports are force elements)")
     # constant stiffness of the bodies and the linear force sets (bushings), by differences once
     plain = System(base.groups, others, base.constraints, np.zeros(3), "bodies")
-    K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0)
+    K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0, velocity=False)
     stage1 = System(base.groups, [seats, *others], base.constraints, np.zeros(3), "clamps installed")
     q1, it1 = _solve_stage(stage1, seats, K_other, q0, load_steps, tol)
     ms1 = stage1.marker_states(q1, v0)
