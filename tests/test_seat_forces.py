@@ -36,3 +36,46 @@ def test_friction_limit_is_mu_times_the_pad_force_alone():
     # below the limit the shear is elastic
     m[4:] = 0.5e-3
     assert seat.forces(m)[4:] == pytest.approx((1.0 + REGULARIZATION) * 30e6 * 0.5e-3, rel=1e-12)
+
+
+def _reference_tangent(seat: SeatForces, ms, n_v: int) -> np.ndarray:
+    """sum d g g^T with g scattered into a dense (N, n_v) gradient (the plain formula)."""
+    m, ga, gb = seat.measures(ms)
+    d = seat.force_rates(m)
+    G = np.zeros((seat.n, n_v))
+    rows = np.repeat(np.arange(seat.n), ga.shape[1])
+    np.add.at(G, (rows, ms.cols[seat.ia].ravel()), ga.ravel())
+    rows = np.repeat(np.arange(seat.n), gb.shape[1])
+    np.add.at(G, (rows, ms.cols[seat.ib].ravel()), gb.ravel())
+    return G.T @ (d[:, None] * G)
+
+
+def test_blocked_tangent_equals_the_dense_formula():
+    """The tangent assembled in blocks per pair of marker column runs equals sum d g g^T: markers
+    on the ground (no columns), on three bodies of widths 6, 10 and 6 (padded to 10 columns), and
+    pairs ground-body, body-body and within one body."""
+    from mbs.bodies.markers import MarkerStates
+    from mbs.track.seat_forces import marker_spans
+
+    rng = np.random.default_rng(7)
+    widths, starts = (0, 6, 10, 6, 10), (0, 0, 6, 16, 6)  # markers: ground, A, B, C, B again
+    W, n_v = 10, 22
+    ms = MarkerStates.empty(len(widths), W)
+    for k, (w, c0) in enumerate(zip(widths, starts)):
+        ms.pos[k] = rng.normal(size=3)
+        ms.axes[k] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        if w:
+            ms.cols[k, :w] = c0 + np.arange(w)
+            ms.Jr[k, :, :w] = rng.normal(size=(3, w))
+            ms.Jax[k, :, :, :w] = rng.normal(size=(3, 3, w))
+    c0, w = marker_spans(ms.cols)
+    assert w.tolist() == [0, 6, 10, 6, 10] and c0.tolist() == [0, 0, 6, 16, 6]
+    spec = SeatElementSpec()
+    for i, (a, b) in enumerate([(0, 1), (1, 2), (2, 3), (2, 4), (0, 3), (3, 1), (1, 2)]):
+        spec.add(f"e{i}", a, b, "xyz"[i % 3], (-1.0) ** i, rng.normal(size=3) * 0.1, "linear",
+                 k=float(rng.uniform(1e6, 1e8)))
+    seat = SeatForces(spec, None, np.zeros(len(spec)), ())
+    K = seat.tangent(ms, n_v)
+    ref = _reference_tangent(seat, ms, n_v)
+    assert np.abs(K - ref).max() <= 1e-12 * np.abs(ref).max()
+    assert np.abs(K - K.T).max() <= 1e-12 * np.abs(ref).max()

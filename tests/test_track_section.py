@@ -314,3 +314,19 @@ def test_cli_prudhomme_flexible_sleepers(fake_long_body, short_sleeper_body, mon
     # the sleeper's own lateral motion carries both rails: the gauge widens by the two heads' motion
     # relative to the sleeper, the loaded rail's plus the left rail's outward roll under its wheel
     assert pr["gauge_widening_max_mm"] > pr["rail_head_lateral_rel_sleeper_mm"] > 0.0
+
+
+def test_sweep_case_track_sleepers(fake_long_body, monkeypatch):
+    """The sweepable Prud'homme case gives the run's figures; unknown keys are refused by name."""
+    from mbs.analyses import track_section, track_sleepers
+
+    monkeypatch.setattr(track_section, "long_rail_body", fake_long_body)
+    params = {"clamp": "skl21", "pad": "zw687", "lateral-stiffness-kN-mm": "70", "sleeper-lateral-kN-mm": "30"}
+    out = track_sleepers.sweep_case(params)
+    assert set(out) == set(track_sleepers.SWEEP_OUTPUTS) - {"gauge_widening_max_mm"}  # rigid: one rail
+    ref = track_sleepers.run_track_sleepers("skl21", "zw687", lateral_stiffness_N_per_m=70e6,
+                                            sleeper_lateral_N_per_m=30e6)
+    assert out["rail_head_lateral_rel_sleeper_mm"] == pytest.approx(ref["rail_head_lateral_rel_sleeper_mm"], rel=1e-12)
+    assert out["sleeper_vertical_max_kN"] == pytest.approx(max(ref["line"]["sleeper_vertical_kN"]), rel=1e-12)
+    with pytest.raises(InputError, match="sleeper-lateral-kN-mm"):
+        track_sleepers.sweep_case({**params, "scenario": "prudhomme"})

@@ -21,6 +21,7 @@ CaseFunction = Callable[[dict[str, str]], Mapping[str, object]]
 CASES: dict[str, str] = {
     "labtest": "mbs.analyses.labtest:sweep_case",
     "track-section": "mbs.analyses.track_section:sweep_case",
+    "track-sleepers": "mbs.analyses.track_sleepers:sweep_case",
     "beam": "mbs.sweep.demo:sweep_case",
 }
 

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 
 from cadfem.errors import InputError, SolverError
 from mbs.bodies.markers import MarkerStates
@@ -103,6 +104,20 @@ MAX_CYCLES = 1000
 STEP_TOL = 1e-13
 
 
+def _tangent_solve(K: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """K^-1 Q for the quasi-Newton tangent K (n, n): Cholesky of its upper triangle (the bodies,
+    bushings and seat laws give a symmetric positive definite tangent; the finite-difference part
+    is symmetric to its round-off), else LU, else least squares (a singular tangent)."""
+    try:
+        return scipy.linalg.cho_solve(scipy.linalg.cho_factor(K, check_finite=False), Q, check_finite=False)
+    except np.linalg.LinAlgError:
+        pass
+    try:
+        return np.linalg.solve(K, Q)
+    except np.linalg.LinAlgError:
+        return np.linalg.lstsq(K, Q, rcond=1e-12)[0]
+
+
 def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, *, load_steps: int,
             tol: float, max_iterations: int = 60, start: float = 0.0, end: float = 1.0) -> tuple[np.ndarray, int]:
     """Static equilibrium ``Q(q; s) = 0`` for the load factor s stepping from ``start`` to ``end``
@@ -131,10 +146,7 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
                 ok = True
                 break
             K = K_other + seats.tangent(ev.ms, n, s)
-            try:
-                dx = np.linalg.solve(K, ev.Q)
-            except np.linalg.LinAlgError:
-                dx = np.linalg.lstsq(K, ev.Q, rcond=1e-12)[0]
+            dx = _tangent_solve(K, ev.Q)
             if not np.all(np.isfinite(dx)):
                 break
             qt = system.retract(qt, dx)
