@@ -229,6 +229,13 @@ def test_flexible_sleepers_under_both_rails(short_track_body, short_sleeper_body
     gw = np.array(line["rail_head_lateral_mm"]) + np.array(line["left_rail_head_outward_mm"])
     assert np.array(line["gauge_widening_mm"]) == pytest.approx(gw, abs=1e-12)
     assert flex["gauge_widening_max_mm"] == pytest.approx(gw.max(), abs=1e-12)
+    # upright rails: the wheel loads' roll moment about the seat, which the 1:40 cant gives
+    # against the lateral force (head 172 mm / 40 inward), is gone, so the head moves more
+    assert flex["rail_cant_1_in"] == 40.0
+    upright = run_track_sleepers("skl21", "zw687", sleepers="flexible", sleeper_body=short_sleeper_body, cant_1_in=0,
+                                 **kw)
+    assert upright["rail_head_lateral_rel_sleeper_mm"] > flex["rail_head_lateral_rel_sleeper_mm"]
+    assert sum(upright["line"]["ballast_lateral_kN"]) == pytest.approx(flex["lateral_force_kN"], rel=1e-6)
 
 
 def test_flexible_sleepers_symmetric_without_lateral_force(short_track_body, short_sleeper_body, tmp_path):
@@ -250,10 +257,12 @@ def test_flexible_sleepers_symmetric_without_lateral_force(short_track_body, sho
     assert sum(out["line"]["sleeper_vertical_kN"]) == pytest.approx(4 * out["wheel_load_kN"], rel=1e-6)
 
 
-def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_body):
+@pytest.mark.parametrize("cant_1_in", [0.0, 40.0])
+def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_body, cant_1_in):
     """Geometry of the flexible track: every rail seat of both rails starts on its sleeper's seat
-    marker, with the same axes (x along the rail, y to that rail's field side, z down); the
-    clamps' preloads alone (internal forces) leave the ballast unloaded."""
+    marker, with the same axes (x along the rail, y to that rail's field side, z down); on 1:40
+    seats both heads lean towards the track centre by 172 mm / 40; the clamps' preloads alone
+    (internal forces) leave the ballast unloaded."""
     from mbs.analyses.labtest import fastening_setup
     from mbs.analyses.track_section import seat_layout
     from mbs.analyses.track_sleepers import sleeper_recipe
@@ -265,8 +274,10 @@ def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_bo
                             recipe=load_fastening_recipe(overrides={"rail_foot.track_support": "rbe2"}))
     x, _ = seat_layout(short_rbe2_body)
     n = x.size
-    track = sleeper_track("flexible", x, np.full(n, 30e6), sleeper_recipe(), setup.recipe.number("rail", "foot_z_m"),
-                          [f"seat_{i}" for i in range(1, n + 1)], None, short_rbe2_body, short_sleeper_body)
+    cant = math.atan(1.0 / cant_1_in) if cant_1_in else 0.0
+    foot = setup.recipe.number("rail", "foot_z_m")
+    track = sleeper_track("flexible", x, np.full(n, 30e6), sleeper_recipe(), foot,
+                          [f"seat_{i}" for i in range(1, n + 1)], None, short_rbe2_body, short_sleeper_body, cant)
     assert len(track.seat_interfaces) == len(track.supports) == 2 * n
     sol = solve_rail_on_seats(short_rbe2_body, track.seat_interfaces, setup, [], supports=track.supports,
                               extra=track.extra)
@@ -276,8 +287,15 @@ def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_bo
         rail = seat if "." in seat else f"rail.{seat}"
         assert ms.pos[idx[sup]] == pytest.approx(ms.pos[idx[rail]], abs=1e-9)
         assert ms.axes[idx[sup]] == pytest.approx(ms.axes[idx[rail]], abs=1e-12)
-    turned = ms.axes[idx["rail_left.seat_1"]]
-    assert turned == pytest.approx(np.diag([-1.0, -1.0, 1.0]), abs=1e-12)
+    c, sn = math.cos(cant), math.sin(cant)
+    assert ms.axes[idx["rail.seat_1"]] == pytest.approx(np.array([[1, 0, 0], [0, c, sn], [0, -sn, c]]), abs=1e-12)
+    assert ms.axes[idx["rail_left.seat_1"]] == pytest.approx(np.array([[-1, 0, 0], [0, -c, -sn], [0, -sn, c]]),
+                                                              abs=1e-12)
+    lean = foot * sn  # the head's offset towards the track centre (right rail: -y, left: +y) [m]
+    for i in range(1, n + 1):
+        for rail, sign in (("rail", -1.0), ("rail_left", 1.0)):
+            dy = ms.pos[idx[f"{rail}.head_{i}"]][1] - ms.pos[idx[f"{rail}.seat_{i}"]][1]
+            assert dy == pytest.approx(sign * lean, abs=1e-9)
     V, H, _ = ballast_loads(track, sol)
     assert np.abs(V).max() < 1e-3 and np.abs(H).max() < 1e-3  # [N]: preloads alone
     # both rails sink on their pads alike
@@ -295,6 +313,8 @@ def test_flexible_sleeper_bad_inputs(short_track_body, short_sleeper_body, tmp_p
                            sleeper_body=short_track_body)
     with pytest.raises(InputError, match="rigid, flexible"):
         run_track_sleepers("skl21", "zw687", body_file=short_track_body, sleepers="elastic")
+    with pytest.raises(InputError, match="1:2"):
+        run_track_sleepers("skl21", "zw687", body_file=short_track_body, cant_1_in=2)
     assert pipeline.main(["track-section", "--scenario", "typical-C", "--clamp", "skl21", "--pad", "zw687",
                           "--sleepers", "flexible", "--out", str(tmp_path)]) == 2
 

@@ -18,6 +18,7 @@ the sleeper lateral displacements, the lateral sleeper stiffness and vertical lo
 from __future__ import annotations
 
 import hashlib
+import math
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -32,7 +33,7 @@ from mbs.analyses.track_section import seat_layout, seat_strips, track_body
 from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.recipe import RECIPES_DIR
-from mbs.track.sleepers import SLEEPER_MODELS, ballast_loads, sleeper_track
+from mbs.track.sleepers import SLEEPER_MODELS, ballast_loads, cant_axes, sleeper_track
 
 SLEEPER_RECIPE = RECIPES_DIR / "track_sleepers.toml"
 SLEEPER_MESH = RECIPE_DIR / "sleeper_B70.toml"
@@ -79,13 +80,15 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
                        lateral_stiffness_N_per_m: float | None = None, preload_N: float | None = None,
                        pad_factor: float = 1.0, body_file: Path | None = None,
                        recipe: Path = SLEEPER_RECIPE, fastening_recipe: Any = None, sleepers: str | None = None,
-                       sleeper_body: Path | None = None) -> dict[str, Any]:
+                       sleeper_body: Path | None = None, cant_1_in: float | None = None) -> dict[str, Any]:
     """Solve the Prud'homme case on the track section with sleepers; JSON-ready summary.
 
     sleepers : ``rigid`` (half-sleepers under the one rail) or ``flexible`` (reduced B 70 sleepers
         under both rails, mbs/track/sleepers.py); None: the recipe's ``[sleeper] model``
     sleeper_body : the reduced sleeper of the flexible model (default: made once into the body
         cache, :func:`flexible_sleeper_body`)
+    cant_1_in : the rails' inclination 1:N on the seats (0: upright; None: the recipe's
+        ``[sleeper] rail_cant_1_in``); seats and fastenings incline with the rails
     fastening_recipe : a FasteningRecipe (default: mbs/track/recipes/fastening.toml); its
         ``[rail_foot] track_support`` picks the seat model (4 foot strips or rbe2), and a given
         ``body_file`` must hold its interfaces
@@ -103,6 +106,10 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     if kind not in SLEEPER_MODELS:
         raise InputError(f"sleepers = {kind!r}; valid: {', '.join(SLEEPER_MODELS)} ({recipe} [sleeper] model)")
     support, body = track_body(setup, body_file)
+    n_cant = float(sl.get("rail_cant_1_in", 0.0)) if cant_1_in is None else float(cant_1_in)
+    if not (n_cant == 0.0 or 5.0 <= n_cant <= 1000.0):
+        raise InputError(f"rail cant 1:{n_cant:g}: give 0 (upright) or N in 5..1000 (1:N; B 70 seats: 40)")
+    cant = math.atan(1.0 / n_cant) if n_cant else 0.0
     sleeper_file = None
     if kind == "flexible":
         sleeper_file = Path(sleeper_body) if sleeper_body is not None else flexible_sleeper_body()
@@ -123,7 +130,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
         F = np.array([0.0, H * share[i - 1], Q if i in (lead, trail) else 0.0])
         if np.any(F != 0.0):
             # lateral at the gauge point, vertical on the head top at the centre line
-            T = np.cross([0.0, gy, gz], [0.0, F[1], 0.0])
+            T = np.cross(cant_axes(cant) @ [0.0, gy, gz], [0.0, F[1], 0.0])
             loads.append(RailLoad(f"head_{i}", tuple(F), tuple(T)))
     foot = setup.recipe.number("rail", "foot_z_m")
     seats = [f"seat_{i}" for i in range(1, n + 1)]
@@ -133,7 +140,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     k_used = k_lat.copy()
     history = []
     for _ in range(int(bal.get("iterations", 6))):
-        track = sleeper_track(kind, x, k_lat, rec, foot, seats, strips, body, sleeper_file)
+        track = sleeper_track(kind, x, k_lat, rec, foot, seats, strips, body, sleeper_file, cant)
         # the axles' other wheels (vertical) on the left rail, where it is modelled
         other = [RailLoad(h, (0.0, 0.0, Q), (0.0, 0.0, 0.0))
                  for i, h in enumerate(track.left_heads, start=1) if h is not None and i in (lead, trail)]
@@ -153,7 +160,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     sleeper = np.array([sol.point_displacement(m, (0, 0, 0))[1] for m in track.seat_markers])
     rel = head - sleeper
     out = {
-        "clamp": setup.clamp.name, "pad": setup.pad.name, "foot_support": support, "sleepers": kind,
+        "clamp": setup.clamp.name, "pad": setup.pad.name, "foot_support": support, "sleepers": kind, "rail_cant_1_in": n_cant,
         "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3, "pad_factor": setup.pad_factor,
         "lateral_force_kN": H / 1e3, "wheel_load_kN": Q / 1e3, "wheel_x_m": [float(x[lead - 1]), float(x[trail - 1])],
         "rail_head_lateral_rel_sleeper_mm": float(rel.max() * 1e3),
@@ -177,7 +184,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
 
 # ---------------------------------------------------------------------- sweep contract
 SWEEP_KEYS = ("clamp", "pad", "sleepers", "sleeper-lateral-kN-mm", "lateral-stiffness-kN-mm", "preload-kN",
-              "pad-factor")
+              "pad-factor", "rail-cant")
 SWEEP_OUTPUTS = ("rail_head_lateral_rel_sleeper_mm", "rail_head_lateral_mm", "sleeper_lateral_max_mm",
                  "sleeper_vertical_max_kN", "gauge_widening_max_mm")
 
@@ -196,10 +203,12 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     pre = _float(params, "preload-kN", 1e-3, 1e3)
     fac = _float(params, "pad-factor", 0.05, 20.0)
     ks = _float(params, "sleeper-lateral-kN-mm", 1.0, 1000.0)
+    cant = _float(params, "rail-cant", 0.0, 1000.0)
     out = run_track_sleepers(str(params["clamp"]), str(params["pad"]), sleepers=params.get("sleepers"),
                              sleeper_lateral_N_per_m=None if ks is None else ks * 1e6,
                              lateral_stiffness_N_per_m=None if k is None else k * 1e6,
-                             preload_N=None if pre is None else pre * 1e3, pad_factor=1.0 if fac is None else fac)
+                             preload_N=None if pre is None else pre * 1e3, pad_factor=1.0 if fac is None else fac,
+                             cant_1_in=cant)
     res = {key: float(out[key]) for key in SWEEP_OUTPUTS[:3]}
     res["sleeper_vertical_max_kN"] = float(max(out["line"]["sleeper_vertical_kN"]))
     if "gauge_widening_max_mm" in out:

@@ -36,6 +36,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sleeper-body", dest="sleeper_body", type=Path, default=None, metavar="FILE.fbody.h5",
                         help="prudhomme --sleepers flexible: the reduced sleeper (`pipeline.py reduce sleeper "
                              "--interfaces all`; default: made once into the body cache)")
+    parser.add_argument("--rail-cant", dest="rail_cant", type=float, default=None, metavar="N",
+                        help="prudhomme: the rails' inclination 1:N on the sleepers (0 = upright; default "
+                             "track_sleepers.toml [sleeper] rail_cant_1_in, 40 as on B 70 seats)")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000")
     parser.add_argument("--lateral-stiffness-kN-mm", dest="lateral", default=None, metavar="K",
@@ -64,7 +67,7 @@ def handler(args: argparse.Namespace) -> int:
     if args.scenario == "prudhomme":
         return _prudhomme(args, kw)
     for opt, val in (("--sleepers", args.sleepers), ("--sleeper-body", args.sleeper_body),
-                     ("--sleeper-lateral-kN-mm", args.sleeper_lateral)):
+                     ("--sleeper-lateral-kN-mm", args.sleeper_lateral), ("--rail-cant", args.rail_cant)):
         if val is not None:
             raise InputError(f"{opt} applies to --scenario prudhomme (the track with sleepers) only; "
                              f"{args.scenario} is the rail on rigid sleepers")
@@ -98,12 +101,13 @@ def _prudhomme(args: argparse.Namespace, kw: dict) -> int:
     s = run_track_sleepers(args.clamp, args.pad, lateral_stiffness_N_per_m=kw["lateral_stiffness_N_per_m"],
                            preload_N=kw["preload_N"], pad_factor=kw["pad_factor"],
                            sleeper_lateral_N_per_m=None if args.sleeper_lateral is None else args.sleeper_lateral * 1e6,
-                           sleepers=args.sleepers, sleeper_body=args.sleeper_body)
+                           sleepers=args.sleepers, sleeper_body=args.sleeper_body, cant_1_in=args.rail_cant)
     rows = [("lateral force [kN] over 2 m / wheel load [kN]", f"{s['lateral_force_kN']:.1f} / {s['wheel_load_kN']:.0f}"),
             ("rail head lateral rel. sleeper, max [mm]", f"{s['rail_head_lateral_rel_sleeper_mm']:.3f}"),
             ("rail head lateral, max [mm]", f"{s['rail_head_lateral_mm']:.3f}"),
             ("sleeper lateral, max [mm]", f"{s['sleeper_lateral_max_mm']:.3f}"),
-            ("sleepers", s["sleepers"])]
+            ("sleepers / rail cant", f"{s['sleepers']} / " + (f"1:{s['rail_cant_1_in']:g}" if s["rail_cant_1_in"]
+                                                              else "upright"))]
     if "gauge_widening_max_mm" in s:
         rows.append(("gauge widening, max [mm]", f"{s['gauge_widening_max_mm']:.3f}"))
     return _report(args.out, f"track-section-prudhomme-{s['clamp']}-{s['pad'].lower()}.json", s, rows,

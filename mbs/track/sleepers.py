@@ -40,6 +40,28 @@ SEAT_LEFT, SEAT_RIGHT = "rail_seat_1", "rail_seat_2"
 #: the sleeper frame in the track frame: x along the sleeper -> +y (to the right rail), y -> -x, z -> z
 SLEEPER_AXES = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
 LEFT_RAIL = "rail_left"
+#: the left rail is the right rail's body turned half a turn about z
+TURN = np.diag([-1.0, -1.0, 1.0])
+
+
+def cant_axes(cant: float) -> np.ndarray:
+    """(3, 3) axes of the right rail and its seats (columns x, y, z in the track frame) on seats
+    inclined by ``cant`` [rad] (> 0: the head leans towards the track centre, -y): a rotation
+    about x by -cant (docs/conventions.md, rail inclination)."""
+    c, s = np.cos(cant), np.sin(cant)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])
+
+
+def _axes_table(A: np.ndarray) -> dict[str, list[float]]:
+    """A marker's ``z_axis`` / ``x_axis`` entries of the axes A (3, 3) (columns, in the body frame)."""
+    return {"z_axis": A[:, 2].tolist(), "x_axis": A[:, 0].tolist()}
+
+
+def _rail_tables(rail_file: Path, A: np.ndarray, seat_at: np.ndarray, seat_body: np.ndarray) -> dict[str, Any]:
+    """The scenario table of a rail body with axes A (3, 3) whose point seat_body (3,) (body frame)
+    stands at seat_at (3,) (track frame) [m]."""
+    return {"type": "flexible_ground", "file": str(rail_file), "position_m": (seat_at - A @ seat_body).tolist(),
+            "rotation": {"matrix": A.tolist()}}
 
 
 @dataclass(frozen=True)
@@ -100,17 +122,20 @@ def sleeper_interfaces(body_file: Path) -> tuple[np.ndarray, np.ndarray, list[tu
 
 
 def _rigid(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: float, seats: list[str],
-           strips: list[list[str]] | None) -> SleeperTrack:
+           strips: list[list[str]] | None, rail_file: Path, cant: float) -> SleeperTrack:
     sl, bal = rec["sleeper"], rec["ballast"]
     h = float(sl["height_m"])
     kv, L, w = float(bal["vertical_N_per_m"]), float(bal["length_m"]), float(bal["width_m"])
-    extra: dict[str, Any] = {"bodies": {}, "ground": {"markers": {}}, "forces": {}}
+    Ac = cant_axes(cant)
+    foot = np.array([0.0, 0.0, foot_z])
+    extra: dict[str, Any] = {"bodies": {"rail": _rail_tables(rail_file, Ac, foot, foot)}, "ground": {"markers": {}},
+                             "forces": {}}
     ballast = []
     for i in range(1, x.size + 1):
         centre = [float(x[i - 1]), 0.0, foot_z + 0.5 * h]
         extra["bodies"][f"sleeper_{i}"] = {
             "type": "rigid", "mass_kg": float(sl["mass_kg"]), "inertia_kg_m2": list(sl["inertia_kg_m2"]),
-            "position_m": centre, "markers": {"seat": [0.0, 0.0, -0.5 * h]}}
+            "position_m": centre, "markers": {"seat": {"position_m": [0.0, 0.0, -0.5 * h], **_axes_table(Ac)}}}
         extra["ground"]["markers"][f"ballast_{i}"] = {"position_m": centre}
         kl = float(k_lat[i - 1])
         extra["forces"][f"ballast_{i}"] = {
@@ -122,7 +147,7 @@ def _rigid(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: float,
 
 
 def _flexible(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: float, seats: list[str],
-              strips: list[list[str]] | None, rail_file: Path, sleeper_file: Path) -> SleeperTrack:
+              strips: list[list[str]] | None, rail_file: Path, sleeper_file: Path, cant: float) -> SleeperTrack:
     n = x.size
     if np.abs((x + x[::-1]) - (x[0] + x[-1])).max() > 1e-6:
         raise InputError(f"{rail_file}: the rail seats are not symmetric about the middle, so the same body "
@@ -139,12 +164,14 @@ def _flexible(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: flo
     lp = float(np.median(np.diff(xs)))  # patch length along the sleeper
     w = float(bal["width_m"])
     kz = 2.0 * float(bal["vertical_N_per_m"]) / m
-    right_axes = {"z_axis": (A.T @ [0.0, 0.0, 1.0]).tolist(), "x_axis": (A.T @ [1.0, 0.0, 0.0]).tolist()}
-    left_axes = {"z_axis": right_axes["z_axis"], "x_axis": (A.T @ [-1.0, 0.0, 0.0]).tolist()}
+    # the rails' (and their seats') axes in the track frame, and the seat markers' in the sleeper's
+    Ar, Al = cant_axes(cant), TURN @ cant_axes(cant)
+    right_axes, left_axes = _axes_table(A.T @ Ar), _axes_table(A.T @ Al)
+    foot = np.array([0.0, 0.0, foot_z])
     extra: dict[str, Any] = {
-        "bodies": {LEFT_RAIL: {"type": "flexible_ground", "file": str(rail_file),
-                               "position_m": [float(x[0] + x[-1]), gauge_y, 0.0],
-                               "rotation": {"axis": [0.0, 0.0, 1.0], "angle_deg": 180.0}}},
+        "bodies": {"rail": _rail_tables(rail_file, Ar, foot, foot),
+                   # left seat j (at x_j in its body) stands at x_(n+1-j) = x_1 + x_n - x_j
+                   LEFT_RAIL: _rail_tables(rail_file, Al, np.array([float(x[0] + x[-1]), gauge_y, foot_z]), foot)},
         "ground": {"markers": {}}, "forces": {}}
     ballast = []
     for i in range(1, n + 1):
@@ -175,18 +202,19 @@ def _flexible(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: flo
 
 def sleeper_track(model: str, x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: float,
                   seats: list[str], strips: list[list[str]] | None, rail_file: Path,
-                  sleeper_file: Path | None = None) -> SleeperTrack:
+                  sleeper_file: Path | None = None, cant: float = 0.0) -> SleeperTrack:
     """The sleepers under rail seats at x (n,) [m] with lateral ballast stiffness k_lat (n,) [N/m]
     per sleeper; rec the track_sleepers recipe; foot_z the rail foot's depth [m]; seats / strips the
     right rail's seat interfaces (and their foot strips); rail_file the rail body (the left rail's
-    too); sleeper_file the reduced sleeper (flexible only)."""
+    too); sleeper_file the reduced sleeper (flexible only); cant the rails' inclination on the
+    seats [rad] (> 0: heads towards the track centre; the seats and fastenings incline with them)."""
     if model not in SLEEPER_MODELS:
         raise InputError(f"sleeper model {model!r}; valid: {', '.join(SLEEPER_MODELS)}")
     if model == "rigid":
-        return _rigid(x, k_lat, rec, foot_z, seats, strips)
+        return _rigid(x, k_lat, rec, foot_z, seats, strips, Path(rail_file), cant)
     if sleeper_file is None:
         raise InputError("flexible sleepers need a reduced sleeper body file")
-    return _flexible(x, k_lat, rec, foot_z, seats, strips, Path(rail_file), Path(sleeper_file))
+    return _flexible(x, k_lat, rec, foot_z, seats, strips, Path(rail_file), Path(sleeper_file), cant)
 
 
 def ballast_loads(track: SleeperTrack, sol: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
