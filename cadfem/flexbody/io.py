@@ -125,6 +125,18 @@ def _check_attribute(spec: Any, value: Any, where: str) -> Any:
     return number
 
 
+def interface_points(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
+    """{interface name: reference point (3,) [m], body frame} of a body file, in file order,
+    reading only its interface table (docs/flexbody-format.md)."""
+    try:
+        with h5py.File(path, "r") as f:
+            names = [n.decode() if isinstance(n, bytes) else str(n) for n in f["interfaces/names"][()]]
+            pts = np.asarray(f["interfaces/reference_points"][()], dtype=np.float64)
+    except (OSError, KeyError) as exc:
+        raise InputError(f"{path}: not a flexible-body file with interfaces ({exc})") from None
+    return dict(zip(names, pts))
+
+
 def load(path: str | os.PathLike[str], *, expected_mesh_sha256: str | None = None) -> FlexBody:
     """Read and validate a flexible-body file; returns an immutable :class:`FlexBody`.
 

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from cadfem.errors import InputError
+from cadfem.flexbody.io import interface_points
 from mbs.analyses.labtest import (
     _float,
     fastening_setup,
@@ -83,15 +84,8 @@ def seat_layout(body_file: Path) -> tuple[np.ndarray, tuple[int, int]]:
     """(x of the seats 1..n [m], the two wheel seats: the middle one +- 2) of a rail body: the seats
     are where the head patches head_1..head_n stand, above a seat_i (rbe2) or its foot strips
     (reads only the interface table of the file, docs/flexbody-format.md)."""
-    import h5py
-
-    try:
-        with h5py.File(body_file, "r") as f:
-            listed = [n.decode() if isinstance(n, bytes) else str(n) for n in f["interfaces/names"][()]]
-            points = np.asarray(f["interfaces/reference_points"][()], dtype=np.float64)
-    except (OSError, KeyError) as exc:
-        raise InputError(f"{body_file}: not a flexible-body file with interfaces ({exc})") from None
-    names = set(listed)
+    ref = interface_points(body_file)
+    names = set(ref)
 
     def has_seat(i: int) -> bool:
         return f"seat_{i}" in names or all(f"{p}_{i}" in names for p in STRIP_POINTS)
@@ -102,7 +96,6 @@ def seat_layout(body_file: Path) -> tuple[np.ndarray, tuple[int, int]]:
     if n < 5:
         raise InputError(f"{body_file}: a track section needs >= 5 rail seats with head patches "
                          f"(seat_i or strip_a_i .. strip_d_i, and head_i), found {n}")
-    ref = dict(zip(listed, points))
     x = np.array([ref[f"head_{i}"][0] for i in range(1, n + 1)])
     mid = (n + 1) // 2
     return x, (mid - WHEEL_OFFSET_SEATS, mid + WHEEL_OFFSET_SEATS)

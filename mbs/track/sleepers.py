@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from cadfem.errors import InputError
+from cadfem.flexbody.io import interface_points
 
 SLEEPER_MODELS = ("rigid", "flexible")
 #: the sleeper body's interfaces under the left / right rail (meshes/sleeper_B70.toml frame)
@@ -94,23 +95,10 @@ class SleeperTrack:
     left_heads: list[str | None] = field(default_factory=list)
 
 
-def _read_interfaces(body_file: Path) -> dict[str, np.ndarray]:
-    """{interface name: reference point (3,) [m] in the body frame} of a flexible-body file."""
-    import h5py
-
-    try:
-        with h5py.File(body_file, "r") as f:
-            names = [n.decode() if isinstance(n, bytes) else str(n) for n in f["interfaces/names"][()]]
-            pts = np.asarray(f["interfaces/reference_points"][()], dtype=np.float64)
-    except (OSError, KeyError) as exc:
-        raise InputError(f"{body_file}: not a flexible-body file with interfaces ({exc})") from None
-    return dict(zip(names, pts))
-
-
 def sleeper_interfaces(body_file: Path) -> tuple[np.ndarray, np.ndarray, list[tuple[str, np.ndarray]]]:
     """(left seat point (3,), right seat point (3,), soffit patches [(name, point (3,))] along the
     sleeper) of a reduced sleeper body [m, sleeper frame]; errors name what is missing."""
-    itf = _read_interfaces(body_file)
+    itf = interface_points(body_file)
     missing = [n for n in (SEAT_LEFT, SEAT_RIGHT) if n not in itf]
     base = sorted(((n, p) for n, p in itf.items() if n.startswith("base_") and n[5:].isdigit()),
                   key=lambda t: int(t[0][5:]))
