@@ -193,7 +193,7 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
 
     seat_interfaces, seat_strips and the loads' interfaces name interfaces of the body ``rail``
     (made from ``body_file``), or of another body of ``extra`` as ``"body.interface"`` (a second
-    rail: the same file placed mirrored, mbs/track/sleepers.py)
+    rail: the same file turned half a turn, mbs/track/sleepers.py)
     supports : the sleeper-side marker of every seat (e.g. ``"sleeper_3.seat"``); its axes are the
         seat's (x along the rail, y to the rail's field side, z down) and the elements act along
         them; default a ground marker at the seat's initial frame (a rigid sleeper)

@@ -20,8 +20,10 @@ Two models (``[sleeper] model`` of mbs/track/recipes/track_sleepers.toml, ``--sl
 In both, ``k_l`` is the lateral resistance of one whole sleeper. The frames: track frame of
 docs/conventions.md (x along the track, y to the right, z down); the modelled (right) rail's centre
 plane is y = 0, the sleeper's frame (meshes/sleeper_B70.toml: x along the sleeper, z down, z = 0 on
-the soffit) turns by +90 deg about z into it. The rails stand upright on the seats: the seats' 1:40
-cant is in the sleeper's FE geometry only (the rbe3 seat point averages the inclined surface).
+the soffit) turns by +90 deg about z into it. Rail cant (``cant``, ``[sleeper] rail_cant_1_in``):
+each rail turns about its foot centre over the seat, heads towards the track centre, and its
+seats' axes (the fastening elements' directions on the sleeper side) turn with it; the flexible
+sleeper's rbe3 seat point averages its own inclined seat surface.
 """
 
 from __future__ import annotations
