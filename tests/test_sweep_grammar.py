@@ -92,7 +92,8 @@ def test_grid_refuses_conflicts() -> None:
 
 
 def test_case_registry() -> None:
-    assert set(CASES) == {"labtest", "track-section", "beam"}
+    assert set(CASES) == {"labtest", "track-section", "track-sleepers", "beam"}
+    assert case_target("track-sleepers") == "mbs.analyses.track_sleepers:sweep_case"
     assert case_target("beam") == "mbs.sweep.demo:sweep_case"
     assert case_target("pkg.mod:func") == "pkg.mod:func"
     with pytest.raises(InputError) as err:
