@@ -105,11 +105,11 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     kind = str(sl.get("model", "rigid")) if sleepers is None else sleepers
     if kind not in SLEEPER_MODELS:
         raise InputError(f"sleepers = {kind!r}; valid: {', '.join(SLEEPER_MODELS)} ({recipe} [sleeper] model)")
-    support, body = track_body(setup, body_file)
     n_cant = float(sl.get("rail_cant_1_in", 0.0)) if cant_1_in is None else float(cant_1_in)
     if not (n_cant == 0.0 or 5.0 <= n_cant <= 1000.0):
         raise InputError(f"rail cant 1:{n_cant:g}: give 0 (upright) or N in 5..1000 (1:N; B 70 seats: 40)")
     cant = math.atan(1.0 / n_cant) if n_cant else 0.0
+    support, body = track_body(setup, body_file)
     sleeper_file = None
     if kind == "flexible":
         sleeper_file = Path(sleeper_body) if sleeper_body is not None else flexible_sleeper_body()
