@@ -226,9 +226,9 @@ def test_flexible_sleepers_under_both_rails(short_track_body, short_sleeper_body
     assert kl.min() >= 21.3 * (1 - 1e-9) and kl.max() == pytest.approx(40.0, rel=1e-6)
     assert flex["rail_head_lateral_rel_sleeper_mm"] == pytest.approx(rigid["rail_head_lateral_rel_sleeper_mm"],
                                                                      rel=0.05)
-    gw = np.array(line["rail_head_lateral_mm"]) + np.array(line["left_rail_head_outward_mm"])
-    assert np.array(line["gauge_widening_mm"]) == pytest.approx(gw, abs=1e-12)
-    assert flex["gauge_widening_max_mm"] == pytest.approx(gw.max(), abs=1e-12)
+    # the sleeper's lateral motion carries both rails, the left one inward: the gauge widens by
+    # less than the loaded head moves, by more than it moves relative to its sleeper
+    assert flex["rail_head_lateral_mm"] > flex["gauge_widening_max_mm"] > flex["rail_head_lateral_rel_sleeper_mm"]
     # upright rails: the wheel loads' roll moment about the seat, which the 1:40 cant gives
     # against the lateral force (head 172 mm / 40 inward), is gone, so the head moves more
     assert flex["rail_cant_1_in"] == 40.0

@@ -45,6 +45,7 @@ from mbs.track.recipe import (
     FasteningRecipe,
     load_fastening_recipe,
 )
+from mbs.track.sleepers import uniform_bed
 
 CATEGORIES = tuple(EN13481_2_LOAD_CASES)
 LOAD_COLUMNS = ("low", "high", "auto")
@@ -222,7 +223,7 @@ def sleeper_block(recipe: FasteningRecipe) -> SleeperBlock:
     kv = recipe.number("sleeper", "elastic_vertical_N_per_m")
     kl = recipe.number("sleeper", "elastic_lateral_N_per_m")
     ln, w, h = (recipe.number("sleeper", k) for k in ("block_length_m", "block_width_m", "block_height_m"))
-    return SleeperBlock(ln, w, h, (kl, kl, kv, kv * ln**2 / 12.0, kv * w**2 / 12.0, kl * (ln**2 + w**2) / 12.0))
+    return SleeperBlock(ln, w, h, tuple(uniform_bed(kv, kl, ln, w)))
 
 
 def lab_support(recipe: FasteningRecipe) -> str:

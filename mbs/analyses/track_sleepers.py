@@ -1,9 +1,9 @@
 """Track section with sleepers (study 5.8): the long rail on fastenings on sleepers on ballast, the
 Prud'homme lateral load case.
 
-Every rail seat sits on its own rigid sleeper body (the half under the modelled rail) held by a
-6-DOF ballast bushing: vertical ``k_v``, roll and pitch ``k_v L^2 / 12`` and ``k_v w^2 / 12``,
-longitudinal and lateral ``k_l``, yaw ``k_l w^2 / 12``. The lateral support follows the study's
+Every rail seat sits on a rigid half-sleeper under the one modelled rail, or (``--sleepers
+flexible``) both rails sit on reduced B 70 sleepers; the sleepers and their ballast bushings are
+built by :mod:`mbs.track.sleepers`. The lateral support follows the study's
 approach (Figures 59-62): the unloaded characteristic (21.3 kN/mm) times a load factor growing
 with the sleeper's vertical load, up to the loaded value (25-40 kN/mm) at the most loaded
 sleeper; the vertical loads come from the solution, so the stiffnesses are iterated to a fixed

@@ -3,19 +3,17 @@
 Two models (``[sleeper] model`` of mbs/track/recipes/track_sleepers.toml, ``--sleepers``):
 
 ``rigid``     one rigid body per rail seat (the sleeper half under the one modelled rail), held at
-              its centre by a 6-DOF ballast bushing: vertical ``k_v``, roll and pitch
-              ``k_v L^2 / 12`` and ``k_v w^2 / 12``, longitudinal and lateral ``k_l``, yaw
-              ``k_l w^2 / 12``.
+              its centre by a 6-DOF ballast bushing of a uniform bed under the half sleeper
+              (:func:`uniform_bed`: vertical ``k_v``, longitudinal and lateral ``k_l``, roll and
+              pitch ``k_v L^2 / 12`` and ``k_v w^2 / 12``, yaw ``k_l (L^2 + w^2) / 12``).
 ``flexible``  the whole B 70 sleeper as a reduced flexible body (``pipeline.py reduce sleeper``:
               interfaces ``rail_seat_1``, ``rail_seat_2`` and the soffit in patches ``base_1..m``)
               under **both** rails. The second (left) rail is the same rail body turned 180 deg
               about z, so that its seat j stands on sleeper n + 1 - j; its fastenings act along the
               axes of its own seats (x along the rail, y to its field side). Each soffit patch has
               a ballast bushing with 1/m of the sleeper's support: vertical ``2 k_v`` (both ends),
-              lateral and longitudinal ``k_l``; rotations ``k_z l^2 / 12`` (about x, l the patch
-              length along the sleeper), ``k_z w^2 / 12`` (about y) and ``k_y (l^2 + w^2) / 12``
-              (about z), so a rigid sleeper on the patches would have the bedding of a uniform
-              elastic bed.
+              lateral and longitudinal ``k_l``, rotations of a uniform bed under the patch
+              (:func:`uniform_bed`, l the patch length along the sleeper).
 
 In both, ``k_l`` is the lateral resistance of one whole sleeper. The frames: track frame of
 docs/conventions.md (x along the track, y to the right, z down); the modelled (right) rail's centre
@@ -45,6 +43,16 @@ SLEEPER_AXES = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
 LEFT_RAIL = "rail_left"
 #: the left rail is the right rail's body turned half a turn about z
 TURN = np.diag([-1.0, -1.0, 1.0])
+
+
+def uniform_bed(k_vertical: float, k_horizontal: float, length_y: float, width_x: float) -> list[float]:
+    """(6,) bushing stiffness about the centre of a uniform elastic bed under a length_y x width_x
+    base [m] (y across the track or rail, x along it) with total vertical and horizontal
+    stiffnesses [N/m]: x, y, z [N/m], then roll (about x) ``k_v l^2 / 12``, pitch ``k_v w^2 / 12``,
+    yaw ``k_h (l^2 + w^2) / 12`` [N m/rad]."""
+    ly, wx = length_y, width_x
+    return [k_horizontal, k_horizontal, k_vertical, k_vertical * ly**2 / 12.0, k_vertical * wx**2 / 12.0,
+            k_horizontal * (ly**2 + wx**2) / 12.0]
 
 
 def cant_axes(cant: float) -> np.ndarray:
@@ -130,7 +138,7 @@ def _rigid(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: float,
         kl = float(k_lat[i - 1])
         extra["forces"][f"ballast_{i}"] = {
             "type": "bushing", "a": f"ground.ballast_{i}", "b": f"sleeper_{i}.cm",
-            "stiffness": [kl, kl, kv, kv * L**2 / 12.0, kv * w**2 / 12.0, kl * w**2 / 12.0]}
+            "stiffness": uniform_bed(kv, kl, L, w)}
         ballast.append([BallastPoint(f"sleeper_{i}.cm", (kl, kl, kv))])
     sup = [f"sleeper_{i}.seat" for i in range(1, x.size + 1)]
     return SleeperTrack("rigid", seats, strips, sup, extra, list(sup), ballast, [None] * x.size)
@@ -178,7 +186,7 @@ def _flexible(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: flo
             extra["ground"]["markers"][g] = {"position_m": (R0 + A @ p).tolist()}
             extra["forces"][g] = {
                 "type": "bushing", "a": f"ground.{g}", "b": f"sleeper_{i}.{name}",
-                "stiffness": [ky, ky, kz, kz * lp**2 / 12.0, kz * w**2 / 12.0, ky * (lp**2 + w**2) / 12.0]}
+                "stiffness": uniform_bed(kz, ky, lp, w)}
             pts.append(BallastPoint(f"sleeper_{i}.{name}", (ky, ky, kz)))
         ballast.append(pts)
     left = [f"{LEFT_RAIL}.{s}" for s in seats]
