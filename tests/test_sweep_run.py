@@ -100,21 +100,23 @@ def test_a_dying_worker_fails_its_cases_and_the_sweep_returns() -> None:
 
 
 def test_two_workers_run_cases_concurrently() -> None:
-    # 4 cases that each wait 0.6 s: one worker needs >= 2.4 s, two need about 1.2 s. Sleeping
-    # needs no CPU, so a loaded machine does not matter; the workers' start-up (imports) would,
-    # so a first sweep on the same executor starts them before the timed one.
-    params = parse_params(["L-m=1,2,3,4"])
-    grid = case_grid(params, {"sleep-s": "0.6"})
+    # 4 cases that each wait 0.6 s and report their process and when they ran: with 2 workers,
+    # two processes share the cases and some cases' intervals overlap. The workers' start-up
+    # (imports) is taken out by a first sweep on the same executor. (The speed-up itself is a
+    # benchmark, bench/sweep.py, not a timed test.)
+    params = {"k": ["0", "1", "2", "3"]}
+    grid = case_grid(params, {"sleep": "0.6"})
     ex = make_executor(scheduler=None, workers=2, n_cases=len(grid))
     try:
         warm = parse_params(["L-m=1,2"])
         assert all(c.ok for c in run_sweep("beam", BEAM, warm, {}, case_grid(warm, {}), ex).cases)
-        res = run_sweep("beam", BEAM, params, {}, grid, ex)
+        res = run_sweep("timed", "test_sweep_run:_timed", params, {"sleep": "0.6"}, grid, ex)
     finally:
         ex.close()
-    serial = sum(c.wall_s for c in res.cases)
-    assert serial >= 4 * 0.6
-    assert res.wall_s < 0.75 * serial  # speed-up above 1.33 with 2 workers (ideal 2)
+    assert res.n_failed == 0
+    assert len({c.outputs["pid"] for c in res.cases}) == 2
+    spans = sorted((c.outputs["start"], c.outputs["end"]) for c in res.cases)
+    assert any(b[0] < a[1] for a, b in zip(spans, spans[1:]))  # a case started before the previous ended
 
 
 def test_default_workers_is_min_of_cores_and_cases() -> None:
@@ -203,12 +205,13 @@ def test_categorical_first_parameter_and_plain_progress(tmp_path: Path) -> None:
 
 
 def _timed(params: dict[str, str]) -> dict[str, float]:
-    """A case that reports when it ran (wall-clock start and end [s])."""
+    """A case that reports when it ran (wall-clock start and end [s]) and in which process."""
+    import os
     import time
 
     start = time.time()
     time.sleep(float(params["sleep"]))
-    return {"start": start, "end": time.time()}
+    return {"start": start, "end": time.time(), "pid": float(os.getpid())}
 
 
 @pytest.mark.parametrize("warm_up", [False, True])

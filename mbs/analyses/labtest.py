@@ -52,8 +52,23 @@ LOAD_COLUMNS = ("low", "high", "auto")
 RAIL_RECIPE = RECIPES_DIR / "rail_labtest.toml"
 SEAT_INTERFACE = "seat"
 LOAD_INTERFACE = "load"
+
+
+def _rail_reference(interface: str) -> tuple[float, ...]:
+    """``reference_m`` of an interface of the lab-test rail recipe (rail frame [m]; a non-numeric
+    entry such as ``"max"`` is returned as NaN: it is placed on the mesh when the body is made)."""
+    from cadfem.recipe import load_recipe
+
+    rec = load_recipe(RAIL_RECIPE)
+    try:
+        ref = rec.raw["interfaces"]["points"][interface]["reference_m"]
+    except (KeyError, TypeError):
+        raise InputError(f"{RAIL_RECIPE}: no [interfaces.points.{interface}] reference_m") from None
+    return tuple(float(v) if isinstance(v, (int, float)) else math.nan for v in ref)
+
+
 #: reference point of the load patch in the rail frame [m] (rail_labtest.toml, interfaces.points.load)
-LOAD_REFERENCE_M = (0.3, 0.0, 0.0)
+LOAD_REFERENCE_M: tuple[float, float, float] = _rail_reference(LOAD_INTERFACE)  # type: ignore[assignment]
 #: the flexible-foot rail body: the foot underside as 4 strips (rail_labtest.toml, interface set labtest_strips)
 STRIP_BODY_ARGS = ("--interfaces", "labtest_strips")
 STRIP_INTERFACES = ("strip_1", "strip_2", "strip_3", "strip_4")
@@ -61,12 +76,10 @@ STRIP_INTERFACES = ("strip_1", "strip_2", "strip_3", "strip_4")
 SUPPORTS = ("strips", "rbe2")
 #: accepted ranges of the numeric options (SI)
 PAD_FACTOR_RANGE = (0.05, 20.0)
-#: the elastic block's body name and the rail seat's reference point (rail frame [m]:
-#: rail_labtest.toml interfaces.points.seat, x = 0.3 m, on the foot underside at y = 0)
+#: the elastic block's body name and the rail seat's position along the rail (rail frame [m]:
+#: rail_labtest.toml interfaces.points.seat, on the foot underside at y = 0)
 BLOCK = "block"
-SEAT_X_M = 0.3
-#: concrete density of the block [kg/m^3] (study Table 7; statics only: the mass does not enter)
-BLOCK_DENSITY_KG_M3 = 2600.0
+SEAT_X_M = _rail_reference(SEAT_INTERFACE)[0]
 
 
 def rail_body_args(recipe: Path = RAIL_RECIPE, extra: tuple[str, ...] = ()) -> list[str]:
@@ -195,7 +208,7 @@ class SleeperBlock:
 
     @property
     def mass_kg(self) -> float:
-        return BLOCK_DENSITY_KG_M3 * self.length_m * self.width_m * self.height_m
+        return block_density_kg_m3() * self.length_m * self.width_m * self.height_m
 
     def inertia_kg_m2(self) -> list[float]:
         """(3,) principal inertia of the solid block about its centre [kg m^2]."""
@@ -214,6 +227,14 @@ class SleeperBlock:
             "forces": {"block_bearing": {"type": "bushing", "a": "ground.bearing", "b": f"{BLOCK}.base",
                                          "stiffness": list(self.stiffness)}},
         }
+
+
+def block_density_kg_m3() -> float:
+    """The block's concrete density [kg/m^3]: the B 70 recipe's (meshes/sleeper_B70.toml
+    ``[material] rho_kg_m3``, study Table 7). Statics only: the mass does not enter the results."""
+    from cadfem.recipe import component_recipe
+
+    return component_recipe("sleeper").material.rho
 
 
 def sleeper_block(recipe: FasteningRecipe) -> SleeperBlock:
