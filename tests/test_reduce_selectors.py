@@ -79,6 +79,22 @@ def test_bad_fields_are_named(box) -> None:
         _points({"coupling": "rbe3", "z_m": "top"}, box)
 
 
+def test_reference_mid_is_halfway_between_the_extremes(box) -> None:
+    """``"mid"`` refers an rbe3 patch to the middle of its extent whatever its weights (the
+    B 70 seat: the seat centre, not the area centroid of a floor that widens to one side)."""
+    X = box.nodes
+    spec = {"coupling": "rbe3", "z_m": "max", "x_m": [0.2, 0.5], "weights": "area"}
+    heavier_left = lambda sel: np.where(X[sel, 0] < 0.3, 5.0, 1.0)  # noqa: E731  (stands for a widening floor)
+    (cen,) = select_points("p", spec, X, box.node_sets, area_weights=heavier_left)
+    (mid,) = select_points("p", {**spec, "reference_m": ["mid", "centroid", "max"]}, X, box.node_sets,
+                           area_weights=heavier_left)
+    assert cen.reference[0] < 0.35 - 1e-2  # the centroid follows the weights
+    assert mid.reference == pytest.approx([0.35, cen.reference[1], 0.17], abs=1e-12)
+    assert mid.weights == pytest.approx(cen.weights, abs=0)  # only the reference point differs
+    with pytest.raises(InputError, match=r"reference_m\[0\] = 'middle'; valid: a number, 'centroid', 'min', 'max', 'mid'"):
+        _points({**spec, "weights": "uniform", "reference_m": ["middle", 0.0, 0.0]}, box)
+
+
 def test_sets_and_selection(box) -> None:
     raw = {"interfaces": {
         "sets": {"ends": ["a", "b"]},

@@ -296,6 +296,15 @@ def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_bo
         for rail, sign in (("rail", -1.0), ("rail_left", 1.0)):
             dy = ms.pos[idx[f"{rail}.head_{i}"]][1] - ms.pos[idx[f"{rail}.seat_{i}"]][1]
             assert dy == pytest.approx(sign * lean, abs=1e-9)
+    # the gauge: the distance of the two gauge points (14 mm below the top, on the gauge faces) is
+    # 1435 mm on 1:40 seats (the B 70's seat spacing is made for canted rails); upright rails on
+    # the same seats stand 2 x (172 - 14) mm / 40 wider
+    g_local = np.array([0.0, setup.recipe.number("rail", "gauge_y_m"), setup.recipe.number("rail", "gauge_z_m") - foot])
+    for i in range(1, n + 1):
+        y_r = (ms.pos[idx[f"rail.seat_{i}"]] + ms.axes[idx[f"rail.seat_{i}"]] @ g_local)[1]
+        y_l = (ms.pos[idx[f"rail_left.seat_{n + 1 - i}"]] + ms.axes[idx[f"rail_left.seat_{n + 1 - i}"]] @ g_local)[1]
+        expected = 1.435 if cant_1_in else 1.435 + 2 * (foot - 0.014) / 40.0
+        assert abs(y_l - y_r) == pytest.approx(expected, abs=1e-4)
     V, H, _ = ballast_loads(track, sol)
     assert np.abs(V).max() < 1e-3 and np.abs(H).max() < 1e-3  # [N]: preloads alone
     # both rails sink on their pads alike

@@ -19,8 +19,9 @@ table holds the coupling and a selector:
                         ``|coord - c| <= half_length``; a first/step pattern keeps every
                         centre whose patch lies inside the candidates' extent. Points are
                         named ``NAME_1``, ``NAME_2``, ...
-``reference_m``         ``[x, y, z]``, each a number or ``"centroid"`` / ``"min"`` / ``"max"``
-                        of the selected nodes (default: the centroid)
+``reference_m``         ``[x, y, z]``, each a number or ``"centroid"`` / ``"min"`` / ``"max"`` /
+                        ``"mid"`` (halfway between min and max) of the selected nodes
+                        (default: the centroid)
 ``weights``             rbe3 averaging weights: ``"area"`` (each node's tributary area on the
                         boundary faces the selection covers, so the reference point follows the
                         area-mean motion of the patch; the default for rbe3 where the selection
@@ -168,11 +169,18 @@ def _pattern_centres(pattern: Mapping[str, Any], lo: float, hi: float, tol: floa
 def _reference(spec: Mapping[str, Any], xyz: np.ndarray, weights: np.ndarray, where: str) -> np.ndarray:
     ref = spec.get("reference_m", ["centroid"] * 3)
     if isinstance(ref, str) or not isinstance(ref, Sequence) or len(ref) != 3:
-        raise InputError(f"{where}: reference_m must list 3 entries (numbers, 'centroid', 'min', 'max')")
+        raise InputError(f"{where}: reference_m must list 3 entries (numbers, 'centroid', 'min', 'max', 'mid')")
     centroid = (weights[:, None] * xyz).sum(axis=0) / weights.sum()
     out = np.empty(3)
     for a, v in enumerate(ref):
-        out[a] = centroid[a] if v == "centroid" else _level(v, xyz[:, a], f"{where}: reference_m")
+        if v == "centroid":
+            out[a] = centroid[a]
+        elif v == "mid":
+            out[a] = 0.5 * (xyz[:, a].min() + xyz[:, a].max())
+        elif isinstance(v, str) and v not in ("min", "max"):
+            raise InputError(f"{where}: reference_m[{a}] = {v!r}; valid: a number, 'centroid', 'min', 'max', 'mid'")
+        else:
+            out[a] = _level(v, xyz[:, a], f"{where}: reference_m[{a}]")
     return out
 
 
