@@ -55,7 +55,7 @@ def test_blocked_tangent_equals_the_dense_formula():
     on the ground (no columns), on three bodies of widths 6, 10 and 6 (padded to 10 columns), and
     pairs ground-body, body-body and within one body."""
     from mbs.bodies.markers import MarkerStates
-    from mbs.track.seat_forces import marker_spans
+    from mbs.forces.tangent import marker_spans
 
     rng = np.random.default_rng(7)
     widths, starts = (0, 6, 10, 6, 10), (0, 0, 6, 16, 6)  # markers: ground, A, B, C, B again
@@ -79,3 +79,6 @@ def test_blocked_tangent_equals_the_dense_formula():
     ref = _reference_tangent(seat, ms, n_v)
     assert np.abs(K - ref).max() <= 1e-12 * np.abs(ref).max()
     assert np.abs(K - K.T).max() <= 1e-12 * np.abs(ref).max()
+    # the compiled measures equal the numpy formula (random markers and offsets, every axis and sign)
+    for got, want in zip(seat.raw_measures(ms), seat.raw_measures_reference(ms)):
+        assert np.abs(got - want).max() <= 1e-13 * max(np.abs(want).max(), 1.0)

@@ -313,6 +313,40 @@ def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_bo
     assert min(dz) > 0.0 and dz_left == pytest.approx(dz, rel=1e-6)
 
 
+@pytest.mark.parametrize("model", ["rigid", "flexible"])
+def test_track_static_tangent_is_the_finite_difference_one(short_rbe2_body, short_sleeper_body, model):
+    """The assembly's constant tangent of the bodies and the ballast bushings (analytic: the rails'
+    and sleepers' K0 and sum G^T K G, mbs.integrate.linear_tangent) equals the finite-difference
+    tangent it replaced, for both sleeper models (rigid half-sleepers, flexible B 70 under both rails)."""
+    from mbs.analyses.track_section import seat_layout
+    from mbs.analyses.track_sleepers import sleeper_recipe
+    from mbs.integrate.jacobian import TangentJacobian
+    from mbs.integrate.linear_tangent import static_tangent
+    from mbs.scenario.build import scenario_from_dict
+    from mbs.system.system import System
+    from mbs.track.sleepers import sleeper_track
+
+    x, _ = seat_layout(short_rbe2_body)
+    n = x.size
+    track = sleeper_track(model, x, np.linspace(20e6, 40e6, n), sleeper_recipe(), 0.172,
+                          [f"seat_{i}" for i in range(1, n + 1)], None, short_rbe2_body, short_sleeper_body,
+                          math.atan(1 / 40))
+    data = {"scenario": {"name": "t"}, "bodies": {"rail": {"type": "flexible_ground", "file": str(short_rbe2_body)}},
+            "ground": {"markers": {}}, "forces": {}}
+    for key, tbl in track.extra.items():
+        if key == "ground":
+            data["ground"]["markers"].update(tbl.get("markers", {}))
+        else:
+            data.setdefault(key, {}).update(tbl)
+    base = scenario_from_dict(data, short_rbe2_body.parent, "t").system
+    plain = System(base.groups, base.force_sets, base.constraints, np.zeros(3), "bodies")
+    q0, v0 = plain.initial_state()
+    K = static_tangent(plain, q0)
+    assert K is not None
+    fd, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0, velocity=False)
+    assert np.abs(K - fd).max() <= 1e-6 * np.abs(fd).max()
+
+
 def test_flexible_sleeper_bad_inputs(short_track_body, short_sleeper_body, tmp_path):
     import pipeline
     from mbs.analyses.track_sleepers import run_track_sleepers

@@ -17,6 +17,7 @@ import numpy as np
 
 from mbs.bodies.markers import MarkerStates
 from mbs.forces import kernels
+from mbs.forces.tangent import block_tangent
 from mbs.forces.base import (
     Entry,
     ForceSet,
@@ -72,6 +73,13 @@ class Bushings(ForceSet):
         mdot = kernels.measure_rates(ga, gb, ms.cols, self.ia, self.ib, v) if self._damped else None
         f = self._force(m, mdot, load_factor)
         return kernels.scatter_forces(f, ga, gb, ms.cols, self.ia, self.ib, n_v, -1.0)
+
+    def tangent(self, ms: MarkerStates, n_v: int) -> np.ndarray:
+        """(n_v, n_v) the stiffness part of -dQ/dv, sum G^T K G (G = dm/dv on both markers' columns;
+        the curvature of the measures times the forces is left out, so it is exact where the
+        bushings carry no force, e.g. unstressed at the start)."""
+        _, ga, gb = self.measures(ms)
+        return block_tangent(ms.cols, self.ia, self.ib, ga, gb, self.K, n_v)
 
     def outputs(self, t: float, ms: MarkerStates, v: np.ndarray) -> dict[str, np.ndarray]:
         m, ga, gb = self.measures(ms)

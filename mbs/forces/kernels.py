@@ -55,6 +55,40 @@ def bushing_measures(pos: np.ndarray, axes: np.ndarray, Jr: np.ndarray, Jax: np.
 
 
 @njit
+def point_axis_measures(pos: np.ndarray, axes: np.ndarray, Jr: np.ndarray, Jax: np.ndarray, ia: np.ndarray,
+                        ib: np.ndarray, axis: np.ndarray, sign: np.ndarray, offset: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """m (N,) = s u_a . (r_b + A_b o - r_a) (u_a: axis ``axis`` of a, o (N, 3) in b's axes, s the
+    sign) and its gradients (N, W) on a's and b's columns (the rail-seat elements)."""
+    N = ia.size
+    W = Jr.shape[2]
+    m = np.zeros(N)
+    ga = np.zeros((N, W))
+    gb = np.zeros((N, W))
+    for n in range(N):
+        a = ia[n]
+        b = ib[n]
+        k = axis[n]
+        s = sign[n]
+        o0, o1, o2 = offset[n, 0], offset[n, 1], offset[n, 2]
+        d = np.empty(3)
+        for c in range(3):
+            d[c] = pos[b, c] + axes[b, c, 0] * o0 + axes[b, c, 1] * o1 + axes[b, c, 2] * o2 - pos[a, c]
+        u0, u1, u2 = axes[a, 0, k], axes[a, 1, k], axes[a, 2, k]
+        m[n] = s * (u0 * d[0] + u1 * d[1] + u2 * d[2])
+        for w in range(W):
+            acc_b = 0.0
+            acc_a = 0.0
+            for c in range(3):
+                uc = axes[a, c, k]
+                acc_b += uc * (Jr[b, c, w] + o0 * Jax[b, 0, c, w] + o1 * Jax[b, 1, c, w] + o2 * Jax[b, 2, c, w])
+                acc_a += d[c] * Jax[a, k, c, w] - uc * Jr[a, c, w]
+            gb[n, w] = s * acc_b
+            ga[n, w] = s * acc_a
+    return m, ga, gb
+
+
+@njit
 def distance_measures(pos: np.ndarray, Jr: np.ndarray, ia: np.ndarray, ib: np.ndarray
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """l (N,) = |r_b - r_a| and its gradients (N, 1, W) on a's and b's columns."""

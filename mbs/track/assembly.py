@@ -14,7 +14,7 @@ torques at rail interfaces. Two static stages, as in the laboratory:
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +24,7 @@ import scipy.linalg
 from cadfem.errors import InputError, SolverError
 from mbs.bodies.markers import MarkerStates
 from mbs.integrate.jacobian import TangentJacobian
+from mbs.integrate.linear_tangent import static_tangent
 from mbs.integrate.static import static_equilibrium
 from mbs.scenario.build import scenario_from_dict
 from mbs.system.system import System
@@ -59,9 +60,21 @@ class SolvedRail:
     strips: tuple[FootStrips | None, ...] = ()
     cycles: tuple[tuple[np.ndarray, np.ndarray | None], ...] = ()
 
+    _ms_cache: dict[int, tuple[np.ndarray, MarkerStates]] = field(default_factory=dict, init=False, repr=False,
+                                                                   compare=False)
+
     def markers(self, q: np.ndarray | None = None) -> MarkerStates:
+        """The marker states at q (default the loaded solution), at rest. The last few are kept, by
+        the identity of q: the coordinate arrays of a solution are not changed in place."""
         qq = self.q if q is None else q
-        return self.system.marker_states(qq, np.zeros(self.system.n_v))
+        hit = self._ms_cache.get(id(qq))
+        if hit is not None and hit[0] is qq:
+            return hit[1]
+        ms = self.system.marker_states(qq, np.zeros(self.system.n_v))
+        if len(self._ms_cache) >= MARKER_CACHE:
+            self._ms_cache.pop(next(iter(self._ms_cache)))
+        self._ms_cache[id(qq)] = (qq, ms)
+        return ms
 
     def point_displacement(self, marker: str, offset: Sequence[float], q: np.ndarray | None = None,
                            relative_to: np.ndarray | None = None) -> np.ndarray:
@@ -98,6 +111,8 @@ class SolvedRail:
         return out["force_N"], out["measure_m"]
 
 
+#: marker states kept by SolvedRail.markers (q0, q_pre, q and a few more)
+MARKER_CACHE = 6
 #: most load applications of a repeated loading (solve_rail_on_seats ``cycles``)
 MAX_CYCLES = 1000
 #: Newton steps below this share of the coordinates' size end a stage (round-off level)
@@ -263,9 +278,12 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     others = [fs for fs in base.force_sets if fs.kind != "load"]
     if base.n_c:
         raise InputError("rail on seats: joints are not supported (supports are force elements)")
-    # constant stiffness of the bodies and the linear force sets (bushings), by differences once
+    # constant stiffness of the bodies and the linear force sets (bushings): analytic where the
+    # bodies are linear or rigid and the bushings unstressed at the start, else by differences once
     plain = System(base.groups, others, base.constraints, np.zeros(3), "bodies")
-    K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0, velocity=False)
+    K_other = static_tangent(plain, q0)
+    if K_other is None:
+        K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0, velocity=False)
     stage1 = System(base.groups, [seats, *others], base.constraints, np.zeros(3), "clamps installed")
     q1, it1 = _solve_stage(stage1, seats, K_other, q0, load_steps, tol)
     ms1 = stage1.marker_states(q1, v0)

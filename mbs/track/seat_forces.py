@@ -34,10 +34,12 @@ from typing import ClassVar
 
 import numpy as np
 
-from cadfem.errors import InputError, SolverError
+from cadfem.errors import InputError
 from mbs.bodies.markers import MarkerStates
+from mbs.forces import kernels
 from mbs.forces.base import Entry, ForceSet, scatter
 from mbs.forces.table import Table1D
+from mbs.forces.tangent import block_tangent
 
 LAWS = ("linear", "pad", "gap", "friction")
 #: share of the stiffness that a sliding (or unloaded) friction element and a lifted pad point keep, so
@@ -97,16 +99,6 @@ class SeatElementSpec:
         return len(self.ia)
 
 
-def marker_spans(cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(first column (K,), run length (K,)) of every marker's gradient columns ``cols`` (K, W): the
-    leading run c0, c0 + 1, ... that every body writes (the rest is padding, 0); a ground marker
-    (all columns 0, zero gradients) has length 0. Bodies have >= 2 velocities."""
-    steps = np.diff(cols, axis=1) != 1
-    w = np.where(steps.any(axis=1), np.argmax(steps, axis=1) + 1, cols.shape[1])
-    ground = (cols[:, 0] == 0) & ((cols[:, 1] == 0) if cols.shape[1] > 1 else True)
-    return cols[:, 0].copy(), np.where(ground, 0, w).astype(np.int64)
-
-
 class SeatForces(ForceSet):
     """N rail-seat elements (module docstring); ``pad_table`` the pad force [N] vs deflection [m]."""
 
@@ -147,7 +139,13 @@ class SeatForces(ForceSet):
 
     # ------------------------------------------------------------------ measures
     def raw_measures(self, ms: MarkerStates) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """s u_a . (r_b + A_b o - r_a) (N,) without m0, and its gradients on a's and b's columns (N, W)."""
+        """s u_a . (r_b + A_b o - r_a) (N,) without m0, and its gradients on a's and b's columns (N, W)
+        (compiled: mbs.forces.kernels.point_axis_measures)."""
+        return kernels.point_axis_measures(ms.pos, ms.axes, ms.Jr, ms.Jax, self.ia, self.ib, self.axis, self.sign,
+                                           self.offset)
+
+    def raw_measures_reference(self, ms: MarkerStates) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """numpy version of :meth:`raw_measures` (tests compare the two)."""
         ia, ib = self.ia, self.ib
         rows = np.arange(self.n)
         Ab = ms.axes[ib]  # (N, 3 comp, 3 axes)
@@ -224,28 +222,7 @@ class SeatForces(ForceSet):
         measures times the forces is left out)."""
         m, ga, gb = self.measures(ms)
         d = self.force_rates(m, load_factor if self.preload_scaled else 1.0)
-        K = np.zeros((n_v, n_v))
-        # a marker's gradient columns are one contiguous run (its body's velocities, then padding):
-        # elements of the same pair of runs add dense blocks g_a^T d g_b over those runs only
-        c0, w = marker_spans(ms.cols)
-        key = np.stack([c0[self.ia], w[self.ia], c0[self.ib], w[self.ib]], axis=1)
-        pairs, inverse = np.unique(key, axis=0, return_inverse=True)
-        for j, (a0, wa, b0, wb) in enumerate(pairs):
-            sel = np.nonzero(inverse.ravel() == j)[0]
-            Ga, Gb, dj = ga[sel, :wa], gb[sel, :wb], d[sel][:, None]
-            sa, sb = slice(a0, a0 + wa), slice(b0, b0 + wb)
-            if (a0, wa) == (b0, wb):  # both markers on the same body
-                G = Ga + Gb
-                K[sa, sa] += G.T @ (dj * G)
-                continue
-            if a0 < b0 + wb and b0 < a0 + wa:
-                raise SolverError(f"seat elements: marker column runs {a0}+{wa} and {b0}+{wb} overlap")
-            K[sa, sa] += Ga.T @ (dj * Ga)
-            K[sb, sb] += Gb.T @ (dj * Gb)
-            ab = Ga.T @ (dj * Gb)
-            K[sa, sb] += ab
-            K[sb, sa] += ab.T
-        return K
+        return block_tangent(ms.cols, self.ia, self.ib, ga[:, None, :], gb[:, None, :], d[:, None, None], n_v)
 
     # ------------------------------------------------------------------ ForceSet
     def generalized_forces(self, t: float, ms: MarkerStates, v: np.ndarray, n_v: int,
