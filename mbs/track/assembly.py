@@ -63,14 +63,21 @@ class SolvedRail:
     _ms_cache: dict[int, tuple[np.ndarray, MarkerStates]] = field(default_factory=dict, init=False, repr=False,
                                                                    compare=False)
 
+    def __post_init__(self) -> None:
+        # the solution's coordinates are read-only, so that their marker states can be kept
+        for arr in (self.q0, self.q_pre, self.q, *(a for pair in self.cycles for a in pair if a is not None)):
+            arr.setflags(write=False)
+
     def markers(self, q: np.ndarray | None = None) -> MarkerStates:
-        """The marker states at q (default the loaded solution), at rest. The last few are kept, by
-        the identity of q: the coordinate arrays of a solution are not changed in place."""
+        """The marker states at q (default the loaded solution), at rest. Those of the last few
+        read-only coordinate arrays (the solution's) are kept, by the array's identity."""
         qq = self.q if q is None else q
         hit = self._ms_cache.get(id(qq))
         if hit is not None and hit[0] is qq:
             return hit[1]
         ms = self.system.marker_states(qq, np.zeros(self.system.n_v))
+        if qq.flags.writeable:
+            return ms
         if len(self._ms_cache) >= MARKER_CACHE:
             self._ms_cache.pop(next(iter(self._ms_cache)))
         self._ms_cache[id(qq)] = (qq, ms)
