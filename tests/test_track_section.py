@@ -67,6 +67,35 @@ def test_wheel_loads_are_carried_by_the_seats(short_track_body):
     assert out["loads"]["L_kN"] == c["L_kN"]
 
 
+def test_long_rail_cant_turns_the_vertical_load_inward(short_track_body, monkeypatch):
+    """The rail on 1:40 seats: a vertical wheel load on the head's centre line pushes the head
+    towards the track centre (the study's "lever arm effect of the rail inclination (1:40) under
+    the vertical wheel force", 7.2); upright, the same load leaves the head where it is; under the
+    typical-C load (L outwards) the cant lowers the outward head displacement."""
+    from mbs.analyses import track_section
+    from mbs.analyses.track_section import run_track_section
+
+    forces = {**track_section.TRACK_CONTACT_FORCES,
+              "vertical-only": {"L_kN": 0.0, "V_kN": 150.0, "y_mm": 0.0, "z_mm": 0.0}}
+    monkeypatch.setattr(track_section, "TRACK_CONTACT_FORCES", forces)
+    monkeypatch.setattr(track_section, "SCENARIOS", (*track_section.SCENARIOS, "vertical-only"))
+    kw = {"lateral_stiffness_N_per_m": LUMPED, "body_file": short_track_body}
+    up = run_track_section("vertical-only", "skl14", "zw700", **kw)
+    canted = run_track_section("vertical-only", "skl14", "zw700", cant_1_in=40, **kw)
+    line_up = np.array(up["displacement_line"]["rail_head_lateral_mm"])
+    line_40 = np.array(canted["displacement_line"]["rail_head_lateral_mm"])
+    # upright only the head's Poisson bulge moves the gauge point (a few micrometres inward)
+    assert np.abs(line_up).max() < 0.1 * np.abs(line_40).max()
+    assert line_40.min() < -0.02 and line_40.max() < 1e-6  # inward (-y) above every seat [mm]
+    assert canted["loaded_seat"]["rail_rotation_deg"] < 0.0 < -canted["loaded_seat"]["rail_rotation_deg"] < 0.5
+    assert canted["rail_cant_1_in"] == 40.0 and up["rail_cant_1_in"] == 0.0
+    c_up = run_track_section("typical-C", "skl14", "zw700", **kw)["rail_head_lateral_mm"]
+    c_40 = run_track_section("typical-C", "skl14", "zw700", cant_1_in=40, **kw)["rail_head_lateral_mm"]
+    assert 0.0 < c_40 < c_up
+    with pytest.raises(InputError, match="1:2"):
+        run_track_section("typical-C", "skl14", "zw700", cant_1_in=2, **kw)
+
+
 def test_track_head_displacement_below_the_lab_test(fake_long_body, fake_lab_body, monkeypatch):  # noqa: F811
     """The study's finding (Tables 19, 21): the rail head moves less in the track than in the lab
     test of the same category, clamp and pad."""
@@ -155,7 +184,11 @@ def test_cli_track_section_and_prudhomme(fake_long_body, monkeypatch, tmp_path):
                           "--lateral-stiffness-kN-mm", "70", "--out", str(tmp_path)]) == 0
     data = json.loads((tmp_path / "track-section-limit-C-skl21-zw700.json").read_text())
     assert data["rail_head_lateral_mm"] == pytest.approx(max(data["displacement_line"]["rail_head_lateral_mm"]))
-    assert len(data["displacement_line"]["x_m"]) == 7
+    assert len(data["displacement_line"]["x_m"]) == 7 and data["rail_cant_1_in"] == 0.0
+    assert pipeline.main(["track-section", "--scenario", "limit-C", "--clamp", "skl21", "--pad", "zw700",
+                          "--lateral-stiffness-kN-mm", "70", "--rail-cant", "40", "--out", str(tmp_path)]) == 0
+    canted = json.loads((tmp_path / "track-section-limit-C-skl21-zw700.json").read_text())
+    assert canted["rail_cant_1_in"] == 40.0 and canted["rail_head_lateral_mm"] < data["rail_head_lateral_mm"]
     assert pipeline.main(["track-section", "--scenario", "prudhomme", "--clamp", "skl21", "--pad", "zw687",
                           "--lateral-stiffness-kN-mm", "70", "--sleeper-lateral-kN-mm", "30", "--preload-kN", "16",
                           "--out", str(tmp_path)]) == 0

@@ -33,6 +33,7 @@ from mbs.analyses.labtest import (
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
 from mbs.track.recipe import RECIPES_DIR
+from mbs.track.sleepers import cant_angle, cant_axes, rail_placement
 
 SCENARIOS = tuple(TRACK_CONTACT_FORCES)
 LONG_RECIPE = RECIPES_DIR / "rail_long.toml"
@@ -101,22 +102,27 @@ def seat_layout(body_file: Path) -> tuple[np.ndarray, tuple[int, int]]:
     return x, (mid - WHEEL_OFFSET_SEATS, mid + WHEEL_OFFSET_SEATS)
 
 
-def wheel_load(scenario: str, seat: int) -> RailLoad:
-    """The contact force of ``scenario`` at the head patch above seat ``seat`` (force, moment about the patch)."""
+def wheel_load(scenario: str, seat: int, cant: float = 0.0) -> RailLoad:
+    """The contact force of ``scenario`` at the head patch above seat ``seat`` (force, moment about
+    the patch). L and V act along the track's lateral and vertical axes; the contact position is on
+    the rail head (from its centre line, in the rail's axes), which leans by ``cant`` [rad]."""
     c = TRACK_CONTACT_FORCES[scenario]
     F = np.array([0.0, c["L_kN"] * 1e3, c["V_kN"] * 1e3])
-    r = np.array([0.0, c["y_mm"] * 1e-3, c["z_mm"] * 1e-3])
+    r = cant_axes(cant) @ np.array([0.0, c["y_mm"] * 1e-3, c["z_mm"] * 1e-3])
     return RailLoad(f"head_{seat}", tuple(F), tuple(np.cross(r, F)))
 
 
 def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
                       preload_N: float | None = None, pad_factor: float = 1.0, body_file: Path | None = None,
                       body_cache: Path | None = None, results_dir: Path | None = None,
-                      recipe: Any = None) -> dict[str, Any]:
+                      recipe: Any = None, cant_1_in: float = 0.0) -> dict[str, Any]:
     """Solve the long rail section; returns the JSON-ready summary (mm / kN keys).
 
     recipe : a FasteningRecipe (default: mbs/track/recipes/fastening.toml); its ``[rail_foot]
         track_support`` picks the seat model, and a given ``body_file`` must hold its interfaces
+    cant_1_in : the rail's inclination 1:N on its seats (0: upright, the default: the study's 5.7
+        does not state one); the rail turns about its foot centre, head towards the track centre,
+        the seats and fastenings with it, while L and V stay in the track's axes
     """
     if scenario not in SCENARIOS:
         raise InputError(f"unknown scenario {scenario!r}; valid scenarios: {', '.join(SCENARIOS)}")
@@ -126,8 +132,11 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
     x, wheels = seat_layout(body)
     n = x.size
     seats = [f"seat_{i}" for i in range(1, n + 1)]
-    loads = [wheel_load(scenario, s) for s in wheels]
-    sol = solve_rail_on_seats(body, seats, setup, loads, seat_strips=seat_strips(support, n))
+    cant = cant_angle(float(cant_1_in))
+    loads = [wheel_load(scenario, s, cant) for s in wheels]
+    foot = np.array([0.0, 0.0, setup.recipe.number("rail", "foot_z_m")])
+    placed = {"bodies": {"rail": rail_placement(body, cant_axes(cant), foot, foot)}} if cant else None
+    sol = solve_rail_on_seats(body, seats, setup, loads, seat_strips=seat_strips(support, n), extra=placed)
     rec = setup.recipe
     gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m"))
     line = np.array([sol.point_displacement(f"rail.head_{i}", gauge)[1] for i in range(1, n + 1)])
@@ -136,7 +145,7 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
                        load_ref=(0.0, 0.0, 0.0), seat_index=wheels[0] - 1)
     c = TRACK_CONTACT_FORCES[scenario]
     return {
-        "scenario": scenario, "clamp": setup.clamp.name, "pad": setup.pad.name,
+        "scenario": scenario, "clamp": setup.clamp.name, "pad": setup.pad.name, "rail_cant_1_in": float(cant_1_in),
         "rail_head_lateral_mm": float(line.max() * 1e3),
         "rail_head_lateral_at_m": float(x[k]),
         "displacement_line": {"x_m": x.tolist(), "rail_head_lateral_mm": (line * 1e3).tolist()},
@@ -178,7 +187,7 @@ def lab_vs_track(scenario: str, clamp: str, pad: str, **options: Any) -> dict[st
 
 
 # ---------------------------------------------------------------------- sweep contract
-SWEEP_KEYS = ("scenario", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor")
+SWEEP_KEYS = ("scenario", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "rail-cant")
 SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_head_lateral_at_m", "rail_foot_lateral_mm", "rail_rotation_deg")
 
 
@@ -194,9 +203,11 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     k = _float(params, "lateral-stiffness-kN-mm", 1.0, 1000.0)
     pre = _float(params, "preload-kN", 1e-3, 1e3)
     fac = _float(params, "pad-factor", 0.05, 20.0)
+    cant = _float(params, "rail-cant", 0.0, 1000.0)
     out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
                             lateral_stiffness_N_per_m=None if k is None else k * 1e6,
-                            preload_N=None if pre is None else pre * 1e3, pad_factor=1.0 if fac is None else fac)
+                            preload_N=None if pre is None else pre * 1e3, pad_factor=1.0 if fac is None else fac,
+                            cant_1_in=0.0 if cant is None else cant)
     return {"rail_head_lateral_mm": out["rail_head_lateral_mm"], "rail_head_lateral_at_m": out["rail_head_lateral_at_m"],
             "rail_foot_lateral_mm": out["loaded_seat"]["rail_foot_lateral_mm"],
             "rail_rotation_deg": out["loaded_seat"]["rail_rotation_deg"]}

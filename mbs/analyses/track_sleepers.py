@@ -18,7 +18,6 @@ the sleeper lateral displacements, the lateral sleeper stiffness and vertical lo
 from __future__ import annotations
 
 import hashlib
-import math
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -33,7 +32,13 @@ from mbs.analyses.track_section import seat_layout, seat_strips, track_body
 from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.recipe import RECIPES_DIR
-from mbs.track.sleepers import SLEEPER_MODELS, ballast_loads, cant_axes, sleeper_track
+from mbs.track.sleepers import (
+    SLEEPER_MODELS,
+    ballast_loads,
+    cant_angle,
+    cant_axes,
+    sleeper_track,
+)
 
 SLEEPER_RECIPE = RECIPES_DIR / "track_sleepers.toml"
 SLEEPER_MESH = RECIPE_DIR / "sleeper_B70.toml"
@@ -106,9 +111,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     if kind not in SLEEPER_MODELS:
         raise InputError(f"sleepers = {kind!r}; valid: {', '.join(SLEEPER_MODELS)} ({recipe} [sleeper] model)")
     n_cant = float(sl.get("rail_cant_1_in", 0.0)) if cant_1_in is None else float(cant_1_in)
-    if not (n_cant == 0.0 or 5.0 <= n_cant <= 1000.0):
-        raise InputError(f"rail cant 1:{n_cant:g}: give 0 (upright) or N in 5..1000 (1:N; B 70 seats: 40)")
-    cant = math.atan(1.0 / n_cant) if n_cant else 0.0
+    cant = cant_angle(n_cant)
     support, body = track_body(setup, body_file)
     sleeper_file = None
     if kind == "flexible":

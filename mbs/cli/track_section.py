@@ -37,8 +37,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="prudhomme --sleepers flexible: the reduced sleeper (`pipeline.py reduce sleeper "
                              "--interfaces all`; default: made once into the body cache)")
     parser.add_argument("--rail-cant", dest="rail_cant", type=float, default=None, metavar="N",
-                        help="prudhomme: the rails' inclination 1:N on the sleepers (0 = upright; default "
-                             "track_sleepers.toml [sleeper] rail_cant_1_in, 40 as on B 70 seats)")
+                        help="the rail's inclination 1:N on its seats (0 = upright); default: prudhomme "
+                             "track_sleepers.toml [sleeper] rail_cant_1_in (40, as on B 70 seats), the long rail "
+                             "sections 0 (the study's 5.7 states none)")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000")
     parser.add_argument("--lateral-stiffness-kN-mm", dest="lateral", default=None, metavar="K",
@@ -67,17 +68,19 @@ def handler(args: argparse.Namespace) -> int:
     if args.scenario == "prudhomme":
         return _prudhomme(args, kw)
     for opt, val in (("--sleepers", args.sleepers), ("--sleeper-body", args.sleeper_body),
-                     ("--sleeper-lateral-kN-mm", args.sleeper_lateral), ("--rail-cant", args.rail_cant)):
+                     ("--sleeper-lateral-kN-mm", args.sleeper_lateral)):
         if val is not None:
             raise InputError(f"{opt} applies to --scenario prudhomme (the track with sleepers) only; "
                              f"{args.scenario} is the rail on rigid sleepers")
-    s = run_track_section(args.scenario, args.clamp, args.pad, **kw)
+    s = run_track_section(args.scenario, args.clamp, args.pad, **kw,
+                          cant_1_in=0.0 if args.rail_cant is None else args.rail_cant)
     if args.compare_lab:
         s["lab_vs_track"] = compare_with_lab(s, **kw)
     rows = [("wheel loads L / V [kN]", f"{s['loads']['L_kN']:g} / {s['loads']['V_kN']:g}"),
             ("rail head lateral, max [mm]", f"{s['rail_head_lateral_mm']:.3f} at x = {s['rail_head_lateral_at_m']:.1f} m"),
             ("loaded seat: foot lateral [mm]", f"{s['loaded_seat']['rail_foot_lateral_mm']:.3f}"),
-            ("loaded seat: rail rotation [deg]", f"{s['loaded_seat']['rail_rotation_deg']:.3f}")]
+            ("loaded seat: rail rotation [deg]", f"{s['loaded_seat']['rail_rotation_deg']:.3f}"),
+            ("rail cant", f"1:{s['rail_cant_1_in']:g}" if s["rail_cant_1_in"] else "upright")]
     if "lab_vs_track" in s:
         rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
     return _report(args.out, f"track-section-{s['scenario']}-{s['clamp']}-{s['pad'].lower()}.json", s, rows,

@@ -93,9 +93,11 @@ class SolvedRail:
         return (now.pos[k] + now.axes[k] @ o) - (ref.pos[k] + ref.axes[k] @ o)
 
     def roll(self, marker: str, q: np.ndarray | None = None) -> float:
-        """Rotation of a marker about the rail axis x [rad] (+ turns the head towards +y)."""
-        A = self.markers(q).axes[self.system.marker_index[marker]]
-        return float(np.arctan2(A[2, 1], A[1, 1]))
+        """Rotation of a marker about the rail axis x from its start (q0) [rad] (+ turns the head
+        towards +y; a rail standing on inclined seats starts turned by its cant)."""
+        k = self.system.marker_index[marker]
+        A, A0 = self.markers(q).axes[k], self.markers(self.q0).axes[k]
+        return float(np.arctan2(A[2, 1], A[1, 1]) - np.arctan2(A0[2, 1], A0[1, 1]))
 
     def foot_motion(self, seat: int, q: np.ndarray | None = None) -> tuple[np.ndarray, float]:
         """(displacement (3,) [m], roll [rad]) of the foot underside of seat ``seat`` over its strips:

@@ -55,6 +55,13 @@ def uniform_bed(k_vertical: float, k_horizontal: float, length_y: float, width_x
             k_horizontal * (ly**2 + wx**2) / 12.0]
 
 
+def cant_angle(n_cant: float) -> float:
+    """The rail inclination 1:N as an angle [rad] (0: upright); N must be 0 or 5..1000."""
+    if not (n_cant == 0.0 or 5.0 <= n_cant <= 1000.0):
+        raise InputError(f"rail cant 1:{n_cant:g}: give 0 (upright) or N in 5..1000 (1:N; B 70 seats: 40)")
+    return float(np.arctan(1.0 / n_cant)) if n_cant else 0.0
+
+
 def cant_axes(cant: float) -> np.ndarray:
     """(3, 3) axes of the right rail and its seats (columns x, y, z in the track frame) on seats
     inclined by ``cant`` [rad] (> 0: the head leans towards the track centre, -y): a rotation
@@ -68,7 +75,7 @@ def _axes_table(A: np.ndarray) -> dict[str, list[float]]:
     return {"z_axis": A[:, 2].tolist(), "x_axis": A[:, 0].tolist()}
 
 
-def _rail_tables(rail_file: Path, A: np.ndarray, seat_at: np.ndarray, seat_body: np.ndarray) -> dict[str, Any]:
+def rail_placement(rail_file: Path, A: np.ndarray, seat_at: np.ndarray, seat_body: np.ndarray) -> dict[str, Any]:
     """The scenario table of a rail body with axes A (3, 3) whose point seat_body (3,) (body frame)
     stands at seat_at (3,) (track frame) [m]."""
     return {"type": "flexible_ground", "file": str(rail_file), "position_m": (seat_at - A @ seat_body).tolist(),
@@ -126,7 +133,7 @@ def _rigid(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: float,
     kv, L, w = float(bal["vertical_N_per_m"]), float(bal["length_m"]), float(bal["width_m"])
     Ac = cant_axes(cant)
     foot = np.array([0.0, 0.0, foot_z])
-    extra: dict[str, Any] = {"bodies": {"rail": _rail_tables(rail_file, Ac, foot, foot)}, "ground": {"markers": {}},
+    extra: dict[str, Any] = {"bodies": {"rail": rail_placement(rail_file, Ac, foot, foot)}, "ground": {"markers": {}},
                              "forces": {}}
     ballast = []
     for i in range(1, x.size + 1):
@@ -167,9 +174,9 @@ def _flexible(x: np.ndarray, k_lat: np.ndarray, rec: dict[str, Any], foot_z: flo
     right_axes, left_axes = _axes_table(A.T @ Ar), _axes_table(A.T @ Al)
     foot = np.array([0.0, 0.0, foot_z])
     extra: dict[str, Any] = {
-        "bodies": {"rail": _rail_tables(rail_file, Ar, foot, foot),
+        "bodies": {"rail": rail_placement(rail_file, Ar, foot, foot),
                    # left seat j (at x_j in its body) stands at x_(n+1-j) = x_1 + x_n - x_j
-                   LEFT_RAIL: _rail_tables(rail_file, Al, np.array([float(x[0] + x[-1]), gauge_y, foot_z]), foot)},
+                   LEFT_RAIL: rail_placement(rail_file, Al, np.array([float(x[0] + x[-1]), gauge_y, foot_z]), foot)},
         "ground": {"markers": {}}, "forces": {}}
     ballast = []
     for i in range(1, n + 1):
