@@ -6,7 +6,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.linear_tangent import static_tangent

@@ -17,13 +17,13 @@ import numpy as np
 
 from mbs.bodies.markers import MarkerStates
 from mbs.forces import kernels
-from mbs.forces.tangent import block_tangent
 from mbs.forces.base import (
     Entry,
     ForceSet,
     relative_axis_measures,
     relative_rotation_measures,
 )
+from mbs.forces.tangent import block_tangent
 
 _AXES = np.arange(3)
 
