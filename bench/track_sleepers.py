@@ -1,7 +1,7 @@
 """Track section with sleepers (Prud'homme case): rigid half-sleepers against flexible B 70
 sleepers under both rails, on the 12.6 m rail (bodies from the body cache, made on first use).
 
-    python bench/track_sleepers.py [--pads zw687,zw1000] [--models rigid,flexible] [--components DIR]
+    python bench/track_sleepers.py [--pads zw687,zw1000] [--models rigid,flexible] [--rail-cant N] [--components DIR]
 
 Prints per case the model, coordinates, wall time, peak memory and the head displacements.
 """
@@ -25,6 +25,7 @@ def main() -> int:
     ap.add_argument("--models", default="rigid,flexible")
     ap.add_argument("--clamp", default="skl21")
     ap.add_argument("--lateral-kN-mm", dest="lateral", type=float, default=70.0)
+    ap.add_argument("--rail-cant", dest="cant", type=float, default=None, help="1:N (0 upright; default the recipe's)")
     ap.add_argument("--components", type=Path, default=None, help="folder of frozen component results")
     args = ap.parse_args()
     if args.components is not None:
@@ -36,7 +37,8 @@ def main() -> int:
     for model in args.models.split(","):
         for pad in args.pads.split(","):
             t0 = time.perf_counter()
-            o = run_track_sleepers(args.clamp, pad, lateral_stiffness_N_per_m=args.lateral * 1e6, sleepers=model)
+            o = run_track_sleepers(args.clamp, pad, lateral_stiffness_N_per_m=args.lateral * 1e6, sleepers=model,
+                                   cant_1_in=args.cant)
             dt = time.perf_counter() - t0
             peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024**2
             gw = o.get("gauge_widening_max_mm", float("nan"))
