@@ -30,6 +30,28 @@ from mbs.scenario.reader import ScenarioFile, read_scenario
 from mbs.system.sensors import Sensor, build_sensors
 from mbs.system.system import System
 
+#: bodies read from files, by (path, inode, mtime, size): a file read once serves every body of a
+#: scenario made from it (21 sleepers of one file) and the rebuilds of the same scenario (bodies
+#: are immutable, cadfem.flexbody.body; a rewritten file is read again)
+BODY_CACHE_SIZE = 4
+_bodies: dict[tuple[str, int, int, int], FlexBody] = {}
+
+
+def read_body(path: Path) -> FlexBody:
+    """``cadfem.flexbody.load(path)``, kept for the last BODY_CACHE_SIZE files."""
+    if not path.is_file():
+        return load(path)  # its error names the file
+    st = path.stat()
+    key = (str(path.resolve()), st.st_ino, st.st_mtime_ns, st.st_size)
+    body = _bodies.pop(key, None)
+    if body is None:
+        body = load(path)
+        while len(_bodies) >= BODY_CACHE_SIZE:
+            _bodies.pop(next(iter(_bodies)))
+    _bodies[key] = body  # most recently used last
+    return body
+
+
 TOP_LEVEL = ("scenario", "solver", "gravity", "ground", "bodies", "forces", "joints", "outputs", "static", "eigen")
 
 
@@ -130,7 +152,7 @@ def build_scenario(sf: ScenarioFile, *, cache_dir: Path | None = None, t_end: fl
             raise t.err("make", "must be a list of pipeline.py arguments (strings)")
         path = resolve_body_file(file, make, sf.base_dir, cache_dir, t.where)
         try:
-            return load(path), path
+            return read_body(path), path
         except InputError as exc:
             raise InputError(f"{t.where} file: {exc}") from None
 
