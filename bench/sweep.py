@@ -3,6 +3,7 @@
 
     python bench/sweep.py                 # 16 "beam" demo cases of about 1 s CPU each
     python bench/sweep.py --case labtest  # 16 virtual lab tests (preload-kN = 10..25)
+    python bench/sweep.py --case track-section  # 16 cases of the 12.6 m rail (lateral 20..80 kN/mm)
 
 The demo case repeats a fixed number of 1000-element cantilever solves (a fixed amount of CPU
 work, not a timed wait), calibrated here so that one case takes about --case-s seconds in this
@@ -25,6 +26,7 @@ from mbs.sweep.executor import LocalExecutor, available_cores  # noqa: E402
 from mbs.sweep.grammar import case_grid, parse_fixed, parse_params  # noqa: E402
 from mbs.sweep.run import run_sweep  # noqa: E402
 
+TRACK_FIXED = "scenario=typical-C,clamp=skl21,pad=zw700"
 LABTEST_FIXED = "category=C,clamp=skl21,pad=zw1000,lateral-stiffness-kN-mm=70"
 
 
@@ -40,23 +42,27 @@ def _beam_grid(case_s: float) -> tuple[dict[str, list[str]], dict[str, str]]:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--case", choices=("beam", "labtest"), default="beam")
+    ap.add_argument("--case", choices=("beam", "labtest", "track-section"), default="beam")
     ap.add_argument("--case-s", type=float, default=1.0, help="target CPU seconds per demo case")
     ap.add_argument("--workers", default="1,2,2,1", help="worker counts to run, in this order "
                     "(the default alternates to expose the drift of a shared machine)")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="BLAS threads per worker (default: cores // workers, as the CLI)")
     args = ap.parse_args()
 
     if args.case == "beam":
         params, fixed = _beam_grid(args.case_s)
-    else:
+    elif args.case == "labtest":
         params, fixed = parse_params(["preload-kN=10:25:1"]), parse_fixed([LABTEST_FIXED])
+    else:
+        params, fixed = parse_params(["lateral-stiffness-kN-mm=20:80:4"]), parse_fixed([TRACK_FIXED])
     grid = case_grid(params, fixed)
     target = case_target(args.case)
     print(f"sweep benchmark: {len(grid)} {args.case} cases, fixed {fixed}; {available_cores()} cores, "
           f"load average {os.getloadavg()[0]:.2f}")
     walls: dict[int, list[float]] = {}
     for n in (int(w) for w in args.workers.split(",")):
-        ex = LocalExecutor(n)
+        ex = LocalExecutor(n, args.threads)
         try:
             res = run_sweep(args.case, target, params, fixed, grid, ex)
         finally:

@@ -64,12 +64,15 @@ def _limit_threads(n: int) -> None:
 class LocalExecutor:
     """``workers`` local worker processes (``concurrent.futures.ProcessPoolExecutor``)."""
 
-    def __init__(self, workers: int) -> None:
+    def __init__(self, workers: int, threads: int | None = None) -> None:
+        """threads : BLAS / OpenMP threads per worker (default: the cores shared out, cores // workers)."""
         if workers < 1:
             raise InputError(f"--workers {workers}: must be at least 1")
+        if threads is not None and threads < 1:
+            raise InputError(f"threads per worker = {threads}: must be at least 1")
         self.workers = int(workers)
         self.scheduler = "local"
-        threads = max(1, available_cores() // self.workers)
+        threads = max(1, available_cores() // self.workers) if threads is None else int(threads)
         self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, initializer=_limit_threads,
                                             initargs=(threads,))
 

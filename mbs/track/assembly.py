@@ -13,7 +13,8 @@ torques at rail interfaces. Two static stages, as in the laboratory:
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -120,6 +121,10 @@ class SolvedRail:
         return out["force_N"], out["measure_m"]
 
 
+#: below this many coordinates the statics run their BLAS on one thread: the dense factorizations
+#: and block products take milliseconds, and threads cost more than they give (a 756-coordinate
+#: Cholesky 7 ms on one thread, 50 ms on two of a shared 2-core machine; docs/benchmarks.md)
+SERIAL_BLAS_BELOW = 2000
 #: marker states kept by SolvedRail.markers (q0, q_pre, q and a few more)
 MARKER_CACHE = 6
 #: most load applications of a repeated loading (solve_rail_on_seats ``cycles``)
@@ -190,11 +195,29 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
     return q, total
 
 
+@contextmanager
+def _blas_threads(n: int) -> Iterator[None]:
+    """One BLAS thread for a system below SERIAL_BLAS_BELOW coordinates, else as configured."""
+    if n >= SERIAL_BLAS_BELOW:
+        yield
+        return
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        yield
+
+
 def _solve_stage(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, load_steps: int,
                  tol: float, start: float = 0.0, end: float = 1.0) -> tuple[np.ndarray, int]:
     """The quasi-Newton solution; where a loading stage (0 -> 1) fails (stick-slip or gap switching
     that the approximate tangent does not follow), the multibody static solver with the
     finite-difference tangent. An unloading stage has no such fallback (it ramps 0 -> 1 only)."""
+    with _blas_threads(system.n_v):
+        return _solve_stage_in(system, seats, K_other, q, load_steps, tol, start, end)
+
+
+def _solve_stage_in(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, load_steps: int,
+                    tol: float, start: float, end: float) -> tuple[np.ndarray, int]:
     try:
         return _static(system, seats, K_other, q, load_steps=load_steps, tol=tol, start=start, end=end)
     except SolverError:
