@@ -246,7 +246,7 @@ def test_flexible_sleepers_under_both_rails(short_track_body, short_sleeper_body
     ballast carries the lateral force and all four wheel loads; the concrete sleeper is stiff
     beside the ballast, so the head moves relative to the sleeper about as on the rigid
     half-sleepers (within 5 %); the gauge widens by both rails' outward motion."""
-    from mbs.analyses.track_sleepers import run_track_sleepers
+    from mbs.analyses.track_sleepers import run_track_sleepers, sleeper_recipe
 
     kw = {"lateral_stiffness_N_per_m": LUMPED, "body_file": short_track_body}
     flex = run_track_sleepers("skl21", "zw687", sleepers="flexible", sleeper_body=short_sleeper_body, **kw)
@@ -255,8 +255,10 @@ def test_flexible_sleepers_under_both_rails(short_track_body, short_sleeper_body
     line = flex["line"]
     assert sum(line["ballast_lateral_kN"]) == pytest.approx(flex["lateral_force_kN"], rel=1e-6)
     assert sum(line["sleeper_vertical_kN"]) == pytest.approx(4 * flex["wheel_load_kN"], rel=1e-6)
-    kl = np.array(line["sleeper_lateral_kN_mm"])
-    assert kl.min() >= 21.3 * (1 - 1e-9) and kl.max() == pytest.approx(40.0, rel=1e-6)
+    kl = np.array(line["sleeper_lateral_kN_mm"]) * 1e6
+    bal = sleeper_recipe()["ballast"]  # the load factor runs from the unloaded to the loaded value
+    assert kl.min() >= bal["lateral_unloaded_N_per_m"] * (1 - 1e-9)
+    assert kl.max() == pytest.approx(bal["lateral_loaded_N_per_m"], rel=1e-6)
     assert flex["rail_head_lateral_rel_sleeper_mm"] == pytest.approx(rigid["rail_head_lateral_rel_sleeper_mm"],
                                                                      rel=0.05)
     # the sleeper's lateral motion carries both rails, the left one inward: the gauge widens by

@@ -31,6 +31,12 @@ import numpy as np
 
 from cadfem.data.rail_pads import PAD_NAMES, rail_pad
 from cadfem.errors import InputError
+from mbs.analyses.options import (
+    PAD_FACTOR_RANGE,
+    check_case_keys,
+    fastening_options,
+    number_option,
+)
 from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import MAX_CYCLES, RailLoad, SolvedRail, solve_rail_on_seats
 from mbs.track.data.study_tables import (
@@ -74,8 +80,6 @@ STRIP_BODY_ARGS = ("--interfaces", "labtest_strips")
 STRIP_INTERFACES = ("strip_1", "strip_2", "strip_3", "strip_4")
 #: how the rail seat acts on the foot: "strips" (the flange bends) or "rbe2" (a rigid foot underside)
 SUPPORTS = ("strips", "rbe2")
-#: accepted ranges of the numeric options (SI)
-PAD_FACTOR_RANGE = (0.05, 20.0)
 #: the elastic block's body name and the rail seat's position along the rail (rail frame [m]:
 #: rail_labtest.toml interfaces.points.seat, on the foot underside at y = 0)
 BLOCK = "block"
@@ -460,30 +464,12 @@ SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_rotation_
                  "rail_head_vertical_mm", "pad_resultant_kN", "clamp_toe_min_kN", "lateral_support_kN")
 
 
-def _float(params: Mapping[str, str], key: str, lo: float, hi: float) -> float | None:
-    if key not in params or params[key] in ("", None):
-        return None
-    try:
-        v = float(params[key])
-    except (TypeError, ValueError):
-        raise InputError(f"{key} = {params[key]!r} is not a number (allowed: {lo:g}..{hi:g})") from None
-    if not (math.isfinite(v) and lo <= v <= hi):
-        raise InputError(f"{key} = {params[key]!r} is outside its range {lo:g}..{hi:g}")
-    return v
-
-
 def input_from_options(params: Mapping[str, str]) -> LabTestInput:
     """A :class:`LabTestInput` from the CLI option values (strings, keys without dashes)."""
-    unknown = sorted(set(params) - set(SWEEP_KEYS))
-    if unknown:
-        raise InputError(f"labtest: unknown parameter(s) {', '.join(unknown)}; valid: {', '.join(SWEEP_KEYS)}")
-    for key in ("category", "clamp", "pad"):
-        if key not in params:
-            raise InputError(f"labtest: {key} is required (valid categories: {', '.join(CATEGORIES)}; clamps: "
-                             f"skl14, skl21, skl28; pads: {', '.join(p.lower() for p in PAD_NAMES)})")
-    k = _float(params, "lateral-stiffness-kN-mm", 1.0, 1000.0)
-    pre = _float(params, "preload-kN", 1e-3, 1e3)
-    fac = _float(params, "pad-factor", PAD_FACTOR_RANGE[0], PAD_FACTOR_RANGE[1])
+    check_case_keys("labtest", params, SWEEP_KEYS, ("category", "clamp", "pad"),
+                    f"valid categories: {', '.join(CATEGORIES)}; clamps: skl14, skl21, skl28; "
+                    f"pads: {', '.join(p.lower() for p in PAD_NAMES)}")
+    fo = fastening_options(params)
     col = params.get("load-column", "low")
     if col not in LOAD_COLUMNS:
         raise InputError(f"load-column = {col!r}; valid: {', '.join(LOAD_COLUMNS)}")
@@ -491,12 +477,11 @@ def input_from_options(params: Mapping[str, str]) -> LabTestInput:
     if cat not in CATEGORIES:
         raise InputError(f"category = {params['category']!r}; valid categories: {', '.join(CATEGORIES)}")
     sleeper = params.get("sleeper") or None
-    cyc = _float(params, "cycles", 1, MAX_CYCLES)
+    cyc = number_option(params, "cycles", 1, MAX_CYCLES)
     if cyc is not None and cyc != int(cyc):
         raise InputError(f"cycles = {params['cycles']!r} is not a whole number (allowed: 1..{MAX_CYCLES})")
-    return LabTestInput(cat, str(params["clamp"]), str(params["pad"]),
-                        None if k is None else k * 1e6, None if pre is None else pre * 1e3,
-                        1.0 if fac is None else fac, col, sleeper, 1 if cyc is None else int(cyc))
+    return LabTestInput(cat, str(params["clamp"]), str(params["pad"]), fo["lateral_stiffness_N_per_m"],
+                        fo["preload_N"], fo["pad_factor"], col, sleeper, 1 if cyc is None else int(cyc))
 
 
 def flat_outputs(summary: Mapping[str, Any]) -> dict[str, float]:

@@ -23,13 +23,13 @@ import numpy as np
 from cadfem.errors import InputError
 from cadfem.flexbody.io import interface_points
 from mbs.analyses.labtest import (
-    _float,
     fastening_setup,
     input_from_options,
     rail_body,
     run_labtest,
     summarize,
 )
+from mbs.analyses.options import check_case_keys, fastening_options, number_option
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
 from mbs.track.recipe import RECIPES_DIR
@@ -194,20 +194,11 @@ SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_head_lateral_at_m", "rail_foot_la
 def sweep_case(params: dict[str, str]) -> dict[str, float]:
     """One long-rail case for the parameter sweeps (picklable, top level): the `pipeline.py
     track-section` option names without dashes -> values as typed; returns SWEEP_OUTPUTS."""
-    unknown = sorted(set(params) - set(SWEEP_KEYS))
-    if unknown:
-        raise InputError(f"track-section: unknown parameter(s) {', '.join(unknown)}; valid: {', '.join(SWEEP_KEYS)}")
-    for key in ("scenario", "clamp", "pad"):
-        if key not in params:
-            raise InputError(f"track-section: {key} is required (scenarios: {', '.join(SCENARIOS)})")
-    k = _float(params, "lateral-stiffness-kN-mm", 1.0, 1000.0)
-    pre = _float(params, "preload-kN", 1e-3, 1e3)
-    fac = _float(params, "pad-factor", 0.05, 20.0)
-    cant = _float(params, "rail-cant", 0.0, 1000.0)
+    check_case_keys("track-section", params, SWEEP_KEYS, ("scenario", "clamp", "pad"),
+                    f"scenarios: {', '.join(SCENARIOS)}")
+    cant = number_option(params, "rail-cant", 0.0, 1000.0)
     out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
-                            lateral_stiffness_N_per_m=None if k is None else k * 1e6,
-                            preload_N=None if pre is None else pre * 1e3, pad_factor=1.0 if fac is None else fac,
-                            cant_1_in=0.0 if cant is None else cant)
+                            **fastening_options(params), cant_1_in=0.0 if cant is None else cant)
     return {"rail_head_lateral_mm": out["rail_head_lateral_mm"], "rail_head_lateral_at_m": out["rail_head_lateral_at_m"],
             "rail_foot_lateral_mm": out["loaded_seat"]["rail_foot_lateral_mm"],
             "rail_rotation_deg": out["loaded_seat"]["rail_rotation_deg"]}

@@ -27,7 +27,8 @@ import numpy as np
 import cadfem.reduce
 from cadfem.errors import InputError
 from cadfem.recipe import RECIPE_DIR
-from mbs.analyses.labtest import _float, fastening_setup
+from mbs.analyses.labtest import fastening_setup
+from mbs.analyses.options import check_case_keys, fastening_options, number_option
 from mbs.analyses.track_section import seat_layout, seat_strips, track_body
 from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
@@ -196,22 +197,12 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     """One Prud'homme case for the parameter sweeps (picklable, top level): the `pipeline.py
     track-section --scenario prudhomme` option names without dashes -> values as typed; returns
     SWEEP_OUTPUTS (``gauge_widening_max_mm`` only with flexible sleepers: both rails)."""
-    unknown = sorted(set(params) - set(SWEEP_KEYS))
-    if unknown:
-        raise InputError(f"track-sleepers: unknown parameter(s) {', '.join(unknown)}; valid: {', '.join(SWEEP_KEYS)}")
-    for key in ("clamp", "pad"):
-        if key not in params:
-            raise InputError(f"track-sleepers: {key} is required")
-    k = _float(params, "lateral-stiffness-kN-mm", 1.0, 1000.0)
-    pre = _float(params, "preload-kN", 1e-3, 1e3)
-    fac = _float(params, "pad-factor", 0.05, 20.0)
-    ks = _float(params, "sleeper-lateral-kN-mm", 1.0, 1000.0)
-    cant = _float(params, "rail-cant", 0.0, 1000.0)
+    check_case_keys("track-sleepers", params, SWEEP_KEYS, ("clamp", "pad"))
+    ks = number_option(params, "sleeper-lateral-kN-mm", 1.0, 1000.0)
+    cant = number_option(params, "rail-cant", 0.0, 1000.0)
     out = run_track_sleepers(str(params["clamp"]), str(params["pad"]), sleepers=params.get("sleepers"),
-                             sleeper_lateral_N_per_m=None if ks is None else ks * 1e6,
-                             lateral_stiffness_N_per_m=None if k is None else k * 1e6,
-                             preload_N=None if pre is None else pre * 1e3, pad_factor=1.0 if fac is None else fac,
-                             cant_1_in=cant)
+                             sleeper_lateral_N_per_m=None if ks is None else ks * 1e6, cant_1_in=cant,
+                             **fastening_options(params))
     res = {key: float(out[key]) for key in SWEEP_OUTPUTS[:3]}
     res["sleeper_vertical_max_kN"] = float(max(out["line"]["sleeper_vertical_kN"]))
     if "gauge_widening_max_mm" in out:

@@ -55,16 +55,11 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 def handler(args: argparse.Namespace) -> int:
     from cadfem.errors import InputError
-    from mbs.analyses.labtest import _float
+    from mbs.analyses.options import fastening_options
     from mbs.analyses.track_section import compare_with_lab, run_track_section
 
     opts = {"lateral-stiffness-kN-mm": args.lateral, "preload-kN": args.preload, "pad-factor": args.pad_factor}
-    opts = {k: str(v) for k, v in opts.items() if v is not None}
-    k = _float(opts, "lateral-stiffness-kN-mm", 1.0, 1000.0)
-    pre = _float(opts, "preload-kN", 1e-3, 1e3)
-    fac = _float(opts, "pad-factor", 0.05, 20.0)
-    kw = {"lateral_stiffness_N_per_m": None if k is None else k * 1e6, "preload_N": None if pre is None else pre * 1e3,
-          "pad_factor": 1.0 if fac is None else fac}
+    kw = fastening_options({k: str(v) for k, v in opts.items() if v is not None})
     if args.scenario == "prudhomme":
         return _prudhomme(args, kw)
     for opt, val in (("--sleepers", args.sleepers), ("--sleeper-body", args.sleeper_body),
