@@ -150,6 +150,10 @@ class System:
             ms = self._ms_out
         else:
             ms = MarkerStates.empty(self.n_markers, self.width)
+        return self._fill_markers(ms, q, v)
+
+    def _fill_markers(self, ms: MarkerStates, q: np.ndarray, v: np.ndarray) -> MarkerStates:
+        """Write every body's marker states at (q, v) into ``ms``; returns it."""
         for g, qs, vs, k0 in zip(self.groups, self.q_slices, self.v_slices, self.k_offsets):
             g.markers(q[qs], v[vs], ms, k0, vs.start)
         return ms
@@ -162,9 +166,7 @@ class System:
             # of linear bodies are written once (finite-difference Jacobians call this per column)
             if self._ms_forces is None:
                 self._ms_forces = MarkerStates.empty(self.n_markers, self.width)
-            ms = self._ms_forces
-            for g, qs, vs, k0 in zip(self.groups, self.q_slices, self.v_slices, self.k_offsets):
-                g.markers(q[qs], v[vs], ms, k0, vs.start)
+            ms = self._fill_markers(self._ms_forces, q, v)
         Q = np.empty(self.n_v)
         g_vec = self.gravity * load_factor
         for g, qs, vs in zip(self.groups, self.q_slices, self.v_slices):
@@ -178,9 +180,7 @@ class System:
                  load_factor: float = 1.0) -> Evaluation:
         """M, Q, Phi and G at (t, q, v). The marker states of the result live in a workspace that
         the next call overwrites."""
-        ms = self._ms
-        for g, qs, vs, k0 in zip(self.groups, self.q_slices, self.v_slices, self.k_offsets):
-            g.markers(q[qs], v[vs], ms, k0, vs.start)
+        ms = self._fill_markers(self._ms, q, v)
         Q = np.empty(self.n_v)
         M = self._M_const.copy() if self._var_groups else self._M_const
         g_vec = self.gravity * load_factor
