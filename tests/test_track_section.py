@@ -246,7 +246,8 @@ def test_flexible_sleepers_under_both_rails(short_track_body, short_sleeper_body
     ballast carries the lateral force and all four wheel loads; the concrete sleeper is stiff
     beside the ballast, so the head moves relative to the sleeper about as on the rigid
     half-sleepers (within 5 %); the gauge widens by both rails' outward motion."""
-    from mbs.analyses.track_sleepers import run_track_sleepers, sleeper_recipe
+    from mbs.analyses.track_sleepers import run_track_sleepers
+    from mbs.track.sleeper_recipe import load_sleeper_recipe
 
     kw = {"lateral_stiffness_N_per_m": LUMPED, "body_file": short_track_body}
     flex = run_track_sleepers("skl21", "zw687", sleepers="flexible", sleeper_body=short_sleeper_body, **kw)
@@ -256,7 +257,7 @@ def test_flexible_sleepers_under_both_rails(short_track_body, short_sleeper_body
     assert sum(line["ballast_lateral_kN"]) == pytest.approx(flex["lateral_force_kN"], rel=1e-6)
     assert sum(line["sleeper_vertical_kN"]) == pytest.approx(4 * flex["wheel_load_kN"], rel=1e-6)
     kl = np.array(line["sleeper_lateral_kN_mm"]) * 1e6
-    bal = sleeper_recipe()["ballast"]  # the load factor runs from the unloaded to the loaded value
+    bal = load_sleeper_recipe()["ballast"]  # the load factor runs from the unloaded to the loaded value
     assert kl.min() >= bal["lateral_unloaded_N_per_m"] * (1 - 1e-9)
     assert kl.max() == pytest.approx(bal["lateral_loaded_N_per_m"], rel=1e-6)
     assert flex["rail_head_lateral_rel_sleeper_mm"] == pytest.approx(rigid["rail_head_lateral_rel_sleeper_mm"],
@@ -277,14 +278,11 @@ def test_flexible_sleepers_symmetric_without_lateral_force(short_track_body, sho
     """With no lateral force (alpha = 0) the track is symmetric about its centre plane: the left
     rail moves outward exactly as the right one at every sleeper (this checks the turned rail's
     placement and its seats' axes), and the ballast takes no net lateral force."""
-    from mbs.analyses.track_sleepers import SLEEPER_RECIPE, run_track_sleepers
+    from mbs.analyses.track_sleepers import run_track_sleepers
 
-    rec = tmp_path / "track_sleepers.toml"
-    text = SLEEPER_RECIPE.read_text()
-    assert "\nalpha = 1.0" in text
-    rec.write_text(text.replace("\nalpha = 1.0", "\nalpha = 0.0"))
     out = run_track_sleepers("skl21", "zw687", body_file=short_track_body, sleepers="flexible",
-                             sleeper_body=short_sleeper_body, recipe=rec)
+                             sleeper_body=short_sleeper_body, recipe_overrides={"prudhomme.alpha": 0.0})
+    assert out["lateral_force_kN"] == 0.0 and out["recipe_overrides"]["sleepers"] == {"prudhomme.alpha": 0.0}
     right, left = np.array(out["line"]["rail_head_lateral_mm"]), np.array(out["line"]["left_rail_head_outward_mm"])
     assert np.abs(right).max() > 1e-3  # the wheel loads spread the rails (head rolls outward)
     assert left == pytest.approx(right, rel=1e-6, abs=1e-9)
@@ -300,7 +298,7 @@ def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_bo
     (internal forces) leave the ballast unloaded."""
     from mbs.analyses.labtest import fastening_setup
     from mbs.analyses.track_section import seat_layout
-    from mbs.analyses.track_sleepers import sleeper_recipe
+    from mbs.track.sleeper_recipe import load_sleeper_recipe
     from mbs.track.assembly import solve_rail_on_seats
     from mbs.track.recipe import load_fastening_recipe
     from mbs.track.sleepers import ballast_loads, sleeper_track
@@ -311,7 +309,7 @@ def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_bo
     n = x.size
     cant = math.atan(1.0 / cant_1_in) if cant_1_in else 0.0
     foot = setup.recipe.number("rail", "foot_z_m")
-    track = sleeper_track("flexible", x, np.full(n, 30e6), sleeper_recipe(), foot,
+    track = sleeper_track("flexible", x, np.full(n, 30e6), load_sleeper_recipe(), foot,
                           [f"seat_{i}" for i in range(1, n + 1)], None, short_rbe2_body, short_sleeper_body, cant)
     assert len(track.seat_interfaces) == len(track.supports) == 2 * n
     sol = solve_rail_on_seats(short_rbe2_body, track.seat_interfaces, setup, [], supports=track.supports,
@@ -354,7 +352,7 @@ def test_track_static_tangent_is_the_finite_difference_one(short_rbe2_body, shor
     and sleepers' K0 and sum G^T K G, mbs.integrate.linear_tangent) equals the finite-difference
     tangent it replaced, for both sleeper models (rigid half-sleepers, flexible B 70 under both rails)."""
     from mbs.analyses.track_section import seat_layout
-    from mbs.analyses.track_sleepers import sleeper_recipe
+    from mbs.track.sleeper_recipe import load_sleeper_recipe
     from mbs.integrate.jacobian import TangentJacobian
     from mbs.integrate.linear_tangent import static_tangent
     from mbs.scenario.build import scenario_from_dict
@@ -363,7 +361,7 @@ def test_track_static_tangent_is_the_finite_difference_one(short_rbe2_body, shor
 
     x, _ = seat_layout(short_rbe2_body)
     n = x.size
-    track = sleeper_track(model, x, np.linspace(20e6, 40e6, n), sleeper_recipe(), 0.172,
+    track = sleeper_track(model, x, np.linspace(20e6, 40e6, n), load_sleeper_recipe(), 0.172,
                           [f"seat_{i}" for i in range(1, n + 1)], None, short_rbe2_body, short_sleeper_body,
                           math.atan(1 / 40))
     data = {"scenario": {"name": "t"}, "bodies": {"rail": {"type": "flexible_ground", "file": str(short_rbe2_body)}},

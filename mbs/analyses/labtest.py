@@ -36,6 +36,7 @@ from mbs.analyses.options import (
     check_case_keys,
     fastening_options,
     number_option,
+    recipe_overrides,
 )
 from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import MAX_CYCLES, RailLoad, SolvedRail, solve_rail_on_seats
@@ -50,6 +51,7 @@ from mbs.track.recipe import (
     SLEEPERS,
     FasteningRecipe,
     load_fastening_recipe,
+    override_recipe,
 )
 from mbs.track.sleepers import uniform_bed
 
@@ -117,6 +119,8 @@ class LabTestInput:
         (from the pad's secant stiffness)
     sleeper : ``rigid`` or ``elastic`` block (None: the recipe's ``[sleeper] default``)
     cycles : load applications (repeated loading; the outputs are those at the last peak)
+    fastening_overrides : (dotted key, value) pairs set on the fastening recipe
+        (``("guide_plate.gap_m", 0.0003)``; mbs/track/recipe.py)
     """
 
     category: str
@@ -128,6 +132,7 @@ class LabTestInput:
     load_column: str = "low"
     sleeper: str | None = None
     cycles: int = 1
+    fastening_overrides: tuple[tuple[str, Any], ...] = ()
 
 
 def _pad_name(name: str) -> str:
@@ -185,8 +190,9 @@ def make_setup(inp: LabTestInput, recipe: FasteningRecipe | None = None, *, resu
         raise InputError(f"load column {inp.load_column!r}; valid: {', '.join(LOAD_COLUMNS)}")
     if inp.sleeper is not None and inp.sleeper not in SLEEPERS:
         raise InputError(f"sleeper = {inp.sleeper!r}; valid: {', '.join(SLEEPERS)}")
+    rec = override_recipe(recipe if recipe is not None else load_fastening_recipe(), dict(inp.fastening_overrides))
     return fastening_setup(inp.clamp, inp.pad, lateral_stiffness_N_per_m=inp.lateral_stiffness_N_per_m,
-                           preload_N=inp.preload_N, pad_factor=inp.pad_factor, recipe=recipe,
+                           preload_N=inp.preload_N, pad_factor=inp.pad_factor, recipe=rec,
                            results_dir=results_dir, cache_dir=cache_dir)
 
 
@@ -448,6 +454,7 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
             if c.name in setup.recipe.clamp_names else None,
             "middle_bend_stop_kN_mm": setup.recipe.number("clamps", "stop_stiffness_N_per_m") / 1e6,
             "sources": dict(c.sources),
+            "recipe_overrides": dict(setup.recipe.overrides),
         },
         "body_file": str(body),
         "newton_iterations": sol.iterations,
@@ -468,7 +475,7 @@ def input_from_options(params: Mapping[str, str]) -> LabTestInput:
     """A :class:`LabTestInput` from the CLI option values (strings, keys without dashes)."""
     check_case_keys("labtest", params, SWEEP_KEYS, ("category", "clamp", "pad"),
                     f"valid categories: {', '.join(CATEGORIES)}; clamps: skl14, skl21, skl28; "
-                    f"pads: {', '.join(p.lower() for p in PAD_NAMES)}")
+                    f"pads: {', '.join(p.lower() for p in PAD_NAMES)}", prefixes=("fastening",))
     fo = fastening_options(params)
     col = params.get("load-column", "low")
     if col not in LOAD_COLUMNS:
@@ -481,7 +488,8 @@ def input_from_options(params: Mapping[str, str]) -> LabTestInput:
     if cyc is not None and cyc != int(cyc):
         raise InputError(f"cycles = {params['cycles']!r} is not a whole number (allowed: 1..{MAX_CYCLES})")
     return LabTestInput(cat, str(params["clamp"]), str(params["pad"]), fo["lateral_stiffness_N_per_m"],
-                        fo["preload_N"], fo["pad_factor"], col, sleeper, 1 if cyc is None else int(cyc))
+                        fo["preload_N"], fo["pad_factor"], col, sleeper, 1 if cyc is None else int(cyc),
+                        tuple(recipe_overrides(params, "fastening").items()))
 
 
 def flat_outputs(summary: Mapping[str, Any]) -> dict[str, float]:

@@ -9,9 +9,14 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from cadfem.errors import InputError
+from mbs.track.recipe import FasteningRecipe, load_fastening_recipe, parse_value
 
 #: accepted range of the factor on the pad's vertical stiffness
 PAD_FACTOR_RANGE = (0.05, 20.0)
+#: option prefixes that set a recipe value by its dotted key (``fastening.guide_plate.gap_m=0.0003``):
+#: prefix -> the recipe (its values in SI, as the key names say)
+RECIPE_PREFIXES = {"fastening": "mbs/track/recipes/fastening.toml",
+                   "sleepers": "mbs/track/recipes/track_sleepers.toml"}
 
 
 def number_option(params: Mapping[str, str], key: str, lo: float, hi: float) -> float | None:
@@ -41,11 +46,42 @@ def fastening_options(params: Mapping[str, str]) -> dict[str, Any]:
 
 
 def check_case_keys(case: str, params: Mapping[str, str], valid: Sequence[str], required: Sequence[str],
-                    hint: str = "") -> None:
-    """Refuse unknown keys of a sweep case (naming the valid ones) and missing required ones."""
-    unknown = sorted(set(params) - set(valid))
+                    hint: str = "", prefixes: Sequence[str] = ()) -> None:
+    """Refuse unknown keys of a sweep case (naming the valid ones) and missing required ones;
+    keys ``PREFIX.SECTION.KEY`` of the recipe ``prefixes`` (RECIPE_PREFIXES) pass here and are
+    checked by the recipe's reader."""
+    unknown = sorted(k for k in set(params) - set(valid) if not any(k.startswith(f"{p}.") for p in prefixes))
     if unknown:
-        raise InputError(f"{case}: unknown parameter(s) {', '.join(unknown)}; valid: {', '.join(valid)}")
+        recipes = "".join(f", {p}.SECTION.KEY ({RECIPE_PREFIXES[p]})" for p in prefixes)
+        raise InputError(f"{case}: unknown parameter(s) {', '.join(unknown)}; valid: {', '.join(valid)}{recipes}")
     for key in required:
         if key not in params:
             raise InputError(f"{case}: {key} is required" + (f" ({hint})" if hint else ""))
+
+
+def recipe_overrides(params: Mapping[str, str], prefix: str) -> dict[str, Any]:
+    """``{SECTION.KEY: value}`` of the options ``prefix.SECTION.KEY`` (values parsed as typed:
+    numbers, yes / no, else strings), for the recipe readers' ``overrides``."""
+    head = f"{prefix}."
+    return {k[len(head):]: parse_value(str(v)) for k, v in params.items() if k.startswith(head)}
+
+
+def set_options(items: Sequence[str] | None, prefixes: Sequence[str]) -> dict[str, str]:
+    """The CLI's repeated ``--set PREFIX.SECTION.KEY=VALUE`` as option entries (as typed), refusing
+    an item without ``=`` or with a prefix not in ``prefixes``."""
+    out: dict[str, str] = {}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or not any(key.startswith(f"{p}.") and key.count(".") >= 2 for p in prefixes):
+            raise InputError(f"--set {item!r}: give RECIPE.SECTION.KEY=VALUE with RECIPE one of "
+                             f"{', '.join(prefixes)} (e.g. fastening.guide_plate.gap_m=0.0003)")
+        out[key] = value.strip()
+    return out
+
+
+def fastening_recipe(params: Mapping[str, str]) -> FasteningRecipe | None:
+    """The fastening recipe with the options' ``fastening.SECTION.KEY`` values set (None: there
+    are none, the default recipe)."""
+    over = recipe_overrides(params, "fastening")
+    return load_fastening_recipe(overrides=over) if over else None

@@ -29,10 +29,15 @@ from mbs.analyses.labtest import (
     run_labtest,
     summarize,
 )
-from mbs.analyses.options import check_case_keys, fastening_options, number_option
+from mbs.analyses.options import (
+    check_case_keys,
+    fastening_options,
+    fastening_recipe,
+    number_option,
+)
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
-from mbs.track.recipe import RECIPES_DIR
+from mbs.track.recipe import RECIPES_DIR, FasteningRecipe
 from mbs.track.sleepers import cant_angle, cant_axes, rail_placement
 
 SCENARIOS = tuple(TRACK_CONTACT_FORCES)
@@ -115,7 +120,7 @@ def wheel_load(scenario: str, seat: int, cant: float = 0.0) -> RailLoad:
 def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
                       preload_N: float | None = None, pad_factor: float = 1.0, body_file: Path | None = None,
                       body_cache: Path | None = None, results_dir: Path | None = None,
-                      recipe: Any = None, cant_1_in: float = 0.0) -> dict[str, Any]:
+                      recipe: FasteningRecipe | None = None, cant_1_in: float = 0.0) -> dict[str, Any]:
     """Solve the long rail section; returns the JSON-ready summary (mm / kN keys).
 
     recipe : a FasteningRecipe (default: mbs/track/recipes/fastening.toml); its ``[rail_foot]
@@ -155,7 +160,8 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
         "fastening": {"foot_support": support,
                       "lateral_stiffness_kN_mm": None if lateral_stiffness_N_per_m is None
                       else lateral_stiffness_N_per_m / 1e6,
-                      "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3},
+                      "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3,
+                      "recipe_overrides": dict(setup.recipe.overrides)},
         "body_file": str(body),
         "newton_iterations": sol.iterations,
     }
@@ -176,7 +182,7 @@ def compare_with_lab(track: dict[str, Any], **options: Any) -> dict[str, float]:
         lab_opts["preload-kN"] = f"{options['preload_N'] / 1e3:g}"
     if options.get("pad_factor") not in (None, 1.0):
         lab_opts["pad-factor"] = f"{options['pad_factor']:g}"
-    lab = run_labtest(input_from_options(lab_opts))
+    lab = run_labtest(input_from_options(lab_opts), recipe=options.get("recipe"))
     return {"lab_mm": lab["rail_head_lateral_mm"], "track_mm": track["rail_head_lateral_mm"],
             "delta_mm": lab["rail_head_lateral_mm"] - track["rail_head_lateral_mm"]}
 
@@ -195,10 +201,11 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     """One long-rail case for the parameter sweeps (picklable, top level): the `pipeline.py
     track-section` option names without dashes -> values as typed; returns SWEEP_OUTPUTS."""
     check_case_keys("track-section", params, SWEEP_KEYS, ("scenario", "clamp", "pad"),
-                    f"scenarios: {', '.join(SCENARIOS)}")
+                    f"scenarios: {', '.join(SCENARIOS)}", prefixes=("fastening",))
     cant = number_option(params, "rail-cant", 0.0, 1000.0)
     out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
-                            **fastening_options(params), cant_1_in=0.0 if cant is None else cant)
+                            **fastening_options(params), cant_1_in=0.0 if cant is None else cant,
+                            recipe=fastening_recipe(params))
     return {"rail_head_lateral_mm": out["rail_head_lateral_mm"], "rail_head_lateral_at_m": out["rail_head_lateral_at_m"],
             "rail_foot_lateral_mm": out["loaded_seat"]["rail_foot_lateral_mm"],
             "rail_rotation_deg": out["loaded_seat"]["rail_rotation_deg"]}

@@ -18,7 +18,7 @@ the sleeper lateral displacements, the lateral sleeper stiffness and vertical lo
 from __future__ import annotations
 
 import hashlib
-import tomllib
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -28,30 +28,33 @@ import cadfem.reduce
 from cadfem.errors import InputError
 from cadfem.recipe import RECIPE_DIR
 from mbs.analyses.labtest import fastening_setup
-from mbs.analyses.options import check_case_keys, fastening_options, number_option
+from mbs.analyses.options import (
+    check_case_keys,
+    fastening_options,
+    fastening_recipe,
+    number_option,
+    recipe_overrides,
+)
 from mbs.analyses.track_section import seat_layout, seat_strips, track_body
 from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
-from mbs.track.recipe import RECIPES_DIR
-from mbs.track.sleepers import (
+from mbs.track.recipe import FasteningRecipe
+from mbs.track.sleeper_recipe import (
+    MAX_LOAD_FACTOR,
     SLEEPER_MODELS,
+    SLEEPER_RECIPE,
+    load_sleeper_recipe,
+)
+from mbs.track.sleepers import (
     ballast_loads,
     cant_angle,
     cant_axes,
     sleeper_track,
 )
 
-SLEEPER_RECIPE = RECIPES_DIR / "track_sleepers.toml"
 SLEEPER_MESH = RECIPE_DIR / "sleeper_B70.toml"
 #: the sleeper recipe has no [interfaces] table: these defaults pick its interfaces (cache key)
 DEFAULT_INTERFACES = Path(cadfem.reduce.__file__).resolve().parent / "default_interfaces.toml"
-
-
-def sleeper_recipe(path: Path = SLEEPER_RECIPE) -> dict[str, Any]:
-    try:
-        return tomllib.loads(Path(path).read_text())
-    except (FileNotFoundError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(f"track recipe {path}: {exc}") from None
 
 
 def flexible_sleeper_args(recipe: Path = SLEEPER_MESH) -> list[str]:
@@ -85,8 +88,9 @@ def _tributary(x: np.ndarray, centre: float, length: float, pitch: float) -> np.
 def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float | None = None,
                        lateral_stiffness_N_per_m: float | None = None, preload_N: float | None = None,
                        pad_factor: float = 1.0, body_file: Path | None = None,
-                       recipe: Path = SLEEPER_RECIPE, fastening_recipe: Any = None, sleepers: str | None = None,
-                       sleeper_body: Path | None = None, cant_1_in: float | None = None) -> dict[str, Any]:
+                       recipe: Path = SLEEPER_RECIPE, fastening_recipe: FasteningRecipe | None = None,
+                       sleepers: str | None = None, sleeper_body: Path | None = None, cant_1_in: float | None = None,
+                       recipe_overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Solve the Prud'homme case on the track section with sleepers; JSON-ready summary.
 
     sleepers : ``rigid`` (half-sleepers under the one rail) or ``flexible`` (reduced B 70 sleepers
@@ -98,14 +102,16 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     fastening_recipe : a FasteningRecipe (default: mbs/track/recipes/fastening.toml); its
         ``[rail_foot] track_support`` picks the seat model (4 foot strips or rbe2), and a given
         ``body_file`` must hold its interfaces
+    recipe : the track-with-sleepers recipe (mbs/track/sleeper_recipe.py); ``recipe_overrides``
+        set its values by dotted key (``{"ballast.vertical_N_per_m": 80e6}``)
     """
-    rec = sleeper_recipe(recipe)
+    rec = load_sleeper_recipe(recipe, recipe_overrides)
     sl, bal, pru = rec["sleeper"], rec["ballast"], rec["prudhomme"]
     k_un = float(bal["lateral_unloaded_N_per_m"])
     k_lo = float(bal["lateral_loaded_N_per_m"] if sleeper_lateral_N_per_m is None else sleeper_lateral_N_per_m)
-    if not k_un <= k_lo <= 10.0 * k_un:
+    if not k_un <= k_lo <= MAX_LOAD_FACTOR * k_un:
         raise InputError(f"sleeper-lateral-kN-mm = {k_lo / 1e6:g} must lie between the unloaded {k_un / 1e6:g} "
-                         f"and {10 * k_un / 1e6:g} kN/mm")
+                         f"and {MAX_LOAD_FACTOR * k_un / 1e6:g} kN/mm")
     setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
                             pad_factor=pad_factor, recipe=fastening_recipe)
     kind = str(sl.get("model", "rigid")) if sleepers is None else sleepers
@@ -143,7 +149,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     sol, track = None, None
     k_used = k_lat.copy()
     history = []
-    for _ in range(int(bal.get("iterations", 6))):
+    for _ in range(int(bal["iterations"])):
         track = sleeper_track(kind, x, k_lat, rec, foot, seats, strips, body, sleeper_file, cant)
         # the axles' other wheels (vertical) on the left rail, where it is modelled
         other = [RailLoad(h, (0.0, 0.0, Q), (0.0, 0.0, 0.0))
@@ -158,8 +164,6 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
         if np.allclose(new, k_lat, rtol=1e-4):
             break
         k_lat = new
-    if sol is None or track is None:
-        raise InputError(f"{recipe}: [ballast] iterations must be >= 1")
     head = np.array([sol.point_displacement(f"rail.head_{i}", (0.0, gy, gz))[1] for i in range(1, n + 1)])
     sleeper = np.array([sol.point_displacement(m, (0, 0, 0))[1] for m in track.seat_markers])
     rel = head - sleeper
@@ -176,6 +180,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
                  "sleeper_vertical_kN": (V / 1e3).tolist(), "sleeper_lateral_kN_mm": (k_used / 1e6).tolist()},
         "fixed_point_changes_N_per_m": history, "n_coordinates": int(sol.system.n_v),
         "sleeper_lateral_loaded_kN_mm": k_lo / 1e6,
+        "recipe_overrides": {"fastening": dict(setup.recipe.overrides), "sleepers": dict(recipe_overrides or {})},
     }
     if kind == "flexible":
         # the left rail's gauge point (offset in its own turned axes), + outward (-y); the gauge widens by both
@@ -195,14 +200,16 @@ SWEEP_OUTPUTS = ("rail_head_lateral_rel_sleeper_mm", "rail_head_lateral_mm", "sl
 
 def sweep_case(params: dict[str, str]) -> dict[str, float]:
     """One Prud'homme case for the parameter sweeps (picklable, top level): the `pipeline.py
-    track-section --scenario prudhomme` option names without dashes -> values as typed; returns
-    SWEEP_OUTPUTS (``gauge_widening_max_mm`` only with flexible sleepers: both rails)."""
-    check_case_keys("track-sleepers", params, SWEEP_KEYS, ("clamp", "pad"))
+    track-section --scenario prudhomme` option names without dashes -> values as typed, and
+    ``fastening.SECTION.KEY`` / ``sleepers.SECTION.KEY`` recipe values; returns SWEEP_OUTPUTS
+    (``gauge_widening_max_mm`` only with flexible sleepers: both rails)."""
+    check_case_keys("track-sleepers", params, SWEEP_KEYS, ("clamp", "pad"), prefixes=("fastening", "sleepers"))
     ks = number_option(params, "sleeper-lateral-kN-mm", 1.0, 1000.0)
     cant = number_option(params, "rail-cant", 0.0, 1000.0)
     out = run_track_sleepers(str(params["clamp"]), str(params["pad"]), sleepers=params.get("sleepers"),
                              sleeper_lateral_N_per_m=None if ks is None else ks * 1e6, cant_1_in=cant,
-                             **fastening_options(params))
+                             fastening_recipe=fastening_recipe(params),
+                             recipe_overrides=recipe_overrides(params, "sleepers"), **fastening_options(params))
     res = {key: float(out[key]) for key in SWEEP_OUTPUTS[:3]}
     res["sleeper_vertical_max_kN"] = float(max(out["line"]["sleeper_vertical_kN"]))
     if "gauge_widening_max_mm" in out:

@@ -3,6 +3,7 @@
     python pipeline.py labtest --category C --clamp skl14 --pad zw700 --out DIR
     python pipeline.py labtest --category C --clamp skl21 --pad zw1000 --lateral-stiffness-kN-mm 70 \\
         --preload-kN 18 --pad-factor 0.5 --out DIR
+    python pipeline.py labtest --category C --clamp skl21 --pad zw700 --set fastening.guide_plate.gap_m=0.001 --out DIR
 
 Writes ``DIR/labtest-<category>-<clamp>-<pad>.json`` (rail_head_lateral_mm, rail_foot_lateral_mm,
 rail_rotation_deg, load {P_kN, alpha_deg, X_mm}, element_forces, guide_plate_contact, fastening).
@@ -16,6 +17,7 @@ import argparse
 from pathlib import Path
 
 from cadfem.cli.common import StageReport, add_out_arg, print_table
+from mbs.cli.recipe_args import add_set_arg
 
 NAME = "labtest"
 HELP = "virtual fastening system test (EN 13481-2 categories A-E): writes labtest-CAT-CLAMP-PAD.json"
@@ -41,6 +43,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--cycles", default=None, metavar="N",
                         help="repeated loading: N load applications, unloading in between (friction keeps its "
                              "slip); the outputs are at the last peak, the JSON's cycles list has every one (default 1)")
+    add_set_arg(parser, ("fastening",))
     add_out_arg(parser)
 
 
@@ -51,7 +54,9 @@ def options(args: argparse.Namespace) -> dict[str, str]:
                      ("pad-factor", args.pad_factor), ("sleeper", args.sleeper), ("cycles", args.cycles)):
         if val is not None:
             p[key] = str(val)
-    return p
+    from mbs.analyses.options import set_options
+
+    return {**p, **set_options(args.set, ("fastening",))}
 
 
 def write_result(summary: dict, out: Path) -> Path:

@@ -16,6 +16,7 @@ import argparse
 from pathlib import Path
 
 from cadfem.cli.common import print_table
+from mbs.cli.recipe_args import add_set_arg
 
 NAME = "track-section"
 HELP = "12.6 m rail on 21 fastenings under two wheel loads (scenarios of Tables 18/20): writes track-section-*.json"
@@ -50,18 +51,29 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="factor on the pad's vertical stiffness (default 1)")
     parser.add_argument("--compare-lab", action="store_true",
                         help="also run the lab test of the scenario's category (Tables 19 and 21)")
+    add_set_arg(parser, ("fastening", "sleepers"))
     parser.add_argument("--out", type=Path, default=Path("out"), metavar="DIR", help="output folder (default: out/)")
 
 
 def handler(args: argparse.Namespace) -> int:
     from cadfem.errors import InputError
-    from mbs.analyses.options import fastening_options
+    from mbs.analyses.options import (
+        fastening_options,
+        fastening_recipe,
+        recipe_overrides,
+        set_options,
+    )
     from mbs.analyses.track_section import compare_with_lab, run_track_section
 
     opts = {"lateral-stiffness-kN-mm": args.lateral, "preload-kN": args.preload, "pad-factor": args.pad_factor}
     kw = fastening_options({k: str(v) for k, v in opts.items() if v is not None})
+    sets = set_options(args.set, ("fastening", "sleepers"))
+    kw["recipe"] = fastening_recipe(sets)
     if args.scenario == "prudhomme":
-        return _prudhomme(args, kw)
+        return _prudhomme(args, kw, recipe_overrides(sets, "sleepers"))
+    if any(k.startswith("sleepers.") for k in sets):
+        raise InputError(f"--set sleepers.* applies to --scenario prudhomme (the track with sleepers) only; "
+                         f"{args.scenario} is the rail on rigid sleepers")
     for opt, val in (("--sleepers", args.sleepers), ("--sleeper-body", args.sleeper_body),
                      ("--sleeper-lateral-kN-mm", args.sleeper_lateral)):
         if val is not None:
@@ -93,11 +105,12 @@ def _report(out: Path, name: str, summary: dict, rows: list[tuple[str, str]], ti
     return 0
 
 
-def _prudhomme(args: argparse.Namespace, kw: dict) -> int:
+def _prudhomme(args: argparse.Namespace, kw: dict, sleeper_overrides: dict) -> int:
     from mbs.analyses.track_sleepers import run_track_sleepers
 
     s = run_track_sleepers(args.clamp, args.pad, lateral_stiffness_N_per_m=kw["lateral_stiffness_N_per_m"],
-                           preload_N=kw["preload_N"], pad_factor=kw["pad_factor"],
+                           preload_N=kw["preload_N"], pad_factor=kw["pad_factor"], fastening_recipe=kw["recipe"],
+                           recipe_overrides=sleeper_overrides,
                            sleeper_lateral_N_per_m=None if args.sleeper_lateral is None else args.sleeper_lateral * 1e6,
                            sleepers=args.sleepers, sleeper_body=args.sleeper_body, cant_1_in=args.rail_cant)
     rows = [("lateral force [kN] over 2 m / wheel load [kN]", f"{s['lateral_force_kN']:.1f} / {s['wheel_load_kN']:.0f}"),

@@ -55,10 +55,12 @@ SHEAR_LAWS = ("friction", "elastic")
 
 @dataclass(frozen=True)
 class FasteningRecipe:
-    """A validated fastening recipe: ``data`` the TOML tables, ``path`` the file it came from."""
+    """A validated fastening recipe: ``data`` the TOML tables, ``path`` the file it came from,
+    ``overrides`` the (dotted key, value) pairs set on top of the file (reported in the outputs)."""
 
     path: Path
     data: Mapping[str, Any]
+    overrides: tuple[tuple[str, Any], ...] = ()
 
     def get(self, section: str, key: str) -> Any:
         try:
@@ -86,7 +88,8 @@ class FasteningRecipe:
         return p if p.is_absolute() else REPO_ROOT / p
 
 
-def _parse_value(text: str) -> Any:
+def parse_value(text: str) -> Any:
+    """A value as typed: yes/no/true/false, an int, a float, else the string."""
     s = text.strip()
     low = s.lower()
     if low in ("true", "yes"):
@@ -100,11 +103,19 @@ def _parse_value(text: str) -> Any:
     return int(v) if v.is_integer() and "." not in s and "e" not in low else v
 
 
-def _validate(data: Mapping[str, Any], where: str) -> None:
-    for section in ("fastening", "rail_foot", "pad", "guide_plate", "lumped_lateral", "clamps", "sleeper"):
+def check_tables(data: Mapping[str, Any], sections: tuple[str, ...], where: str) -> None:
+    """Refuse a recipe that lacks one of the tables ``sections``."""
+    for section in sections:
         if not isinstance(data.get(section), Mapping):
             raise InputError(f"{where}: missing table [{section}]")
-    for (section, key), (lo, hi) in BOUNDS.items():
+
+
+def check_numbers(data: Mapping[str, Any], bounds: Mapping[tuple[str, str], tuple[float, float]], where: str,
+                  integer_keys: set[tuple[str, str]] | frozenset[tuple[str, str]] = frozenset()) -> None:
+    """Refuse a recipe whose numbers ``bounds`` ((section, key) -> inclusive (lo, hi), SI) are
+    missing, not finite numbers, out of range, or (``integer_keys``) not whole; the message names
+    the file, the table, the key and the allowed range."""
+    for (section, key), (lo, hi) in bounds.items():
         if key not in data[section]:
             raise InputError(f"{where}: [{section}] {key} is missing")
         v = data[section][key]
@@ -112,8 +123,13 @@ def _validate(data: Mapping[str, Any], where: str) -> None:
             raise InputError(f"{where}: [{section}] {key} must be a number, got {v!r}")
         if not lo <= v <= hi:
             raise InputError(f"{where}: [{section}] {key} = {v!r} is outside its physical range {lo:g}..{hi:g}")
-        if (section, key) in INTEGER_KEYS and float(v) != int(v):
+        if (section, key) in integer_keys and float(v) != int(v):
             raise InputError(f"{where}: [{section}] {key} must be a whole number, got {v!r}")
+
+
+def _validate(data: Mapping[str, Any], where: str) -> None:
+    check_tables(data, ("fastening", "rail_foot", "pad", "guide_plate", "lumped_lateral", "clamps", "sleeper"), where)
+    check_numbers(data, BOUNDS, where, INTEGER_KEYS)
     if data["pad"].get("shear_law", "friction") not in SHEAR_LAWS:
         raise InputError(f"{where}: [pad] shear_law = {data['pad'].get('shear_law')!r}; valid: {', '.join(SHEAR_LAWS)}")
     if data["sleeper"].get("default") not in SLEEPERS:
@@ -143,13 +159,37 @@ def load_fastening_recipe(path: Path | str | None = None, overrides: Mapping[str
                           ) -> FasteningRecipe:
     """Read and validate a fastening recipe; ``overrides`` map dotted keys to values (or strings)."""
     p = Path(path) if path is not None else DEFAULT_RECIPE
+    data = apply_overrides(read_toml(p, "fastening recipe"), overrides, p)
+    _validate(data, str(p))
+    return FasteningRecipe(p, data, tuple((overrides or {}).items()))
+
+
+def override_recipe(recipe: FasteningRecipe, overrides: Mapping[str, Any] | None) -> FasteningRecipe:
+    """A validated copy of ``recipe`` with ``overrides`` (dotted keys) set on top of its data."""
+    if not overrides:
+        return recipe
+    data = apply_overrides(recipe.data, overrides, recipe.path)
+    _validate(data, str(recipe.path))
+    merged = {**dict(recipe.overrides), **overrides}
+    return FasteningRecipe(recipe.path, data, tuple(merged.items()))
+
+
+def read_toml(path: Path, what: str) -> dict[str, Any]:
+    """The tables of the TOML file ``path``; InputError naming ``what`` and the file if it is
+    missing or not valid TOML."""
     try:
-        data = tomllib.loads(p.read_text())
+        return tomllib.loads(Path(path).read_text())
     except FileNotFoundError:
-        raise InputError(f"fastening recipe {p} does not exist") from None
+        raise InputError(f"{what} {path} does not exist") from None
     except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{p}: not valid TOML: {exc}") from None
-    data = copy.deepcopy(data)
+        raise InputError(f"{path}: not valid TOML: {exc}") from None
+
+
+def apply_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any] | None, where: Path | str) -> dict[str, Any]:
+    """A deep copy of the recipe tables ``data`` with every ``overrides`` value set by its dotted
+    key (``guide_plate.gap_m``; strings are parsed as numbers or yes/no); only existing keys can be
+    set, and an unknown one is refused naming the valid tables or keys of ``where``."""
+    data = copy.deepcopy(dict(data))
     for key, value in (overrides or {}).items():
         parts = str(key).split(".")
         if len(parts) < 2:
@@ -157,23 +197,11 @@ def load_fastening_recipe(path: Path | str | None = None, overrides: Mapping[str
         node: Any = data
         for part in parts[:-1]:
             if not isinstance(node, Mapping) or part not in node:
-                raise InputError(f"recipe override {key!r}: [{'.'.join(parts[:-1])}] is not a table of {p}; "
+                raise InputError(f"recipe override {key!r}: [{'.'.join(parts[:-1])}] is not a table of {where}; "
                                  f"tables: {', '.join(k for k, v in data.items() if isinstance(v, Mapping))}")
             node = node[part]
-        if not isinstance(node, dict) or parts[-1] not in node:
-            valid = ", ".join(k for k in node) if isinstance(node, Mapping) else ""
+        if not isinstance(node, dict) or parts[-1] not in node or isinstance(node[parts[-1]], Mapping):
+            valid = ", ".join(k for k, v in node.items() if not isinstance(v, Mapping)) if isinstance(node, Mapping) else ""
             raise InputError(f"recipe override {key!r}: no such key; keys of [{'.'.join(parts[:-1])}]: {valid}")
-        node[parts[-1]] = _parse_value(value) if isinstance(value, str) else value
-    _validate(data, str(p))
-    return FasteningRecipe(p, data)
-
-
-def parse_overrides(items: list[str] | None) -> dict[str, Any]:
-    """``["guide_plate.gap_m=0.0003", ...]`` (the ``--set`` option) -> {key: value}."""
-    out: dict[str, Any] = {}
-    for item in items or []:
-        if "=" not in item:
-            raise InputError(f"--set {item!r}: give KEY=VALUE (e.g. guide_plate.gap_m=0.0003)")
-        k, v = item.split("=", 1)
-        out[k.strip()] = _parse_value(v)
-    return out
+        node[parts[-1]] = parse_value(value) if isinstance(value, str) else value
+    return data

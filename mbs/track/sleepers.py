@@ -34,8 +34,8 @@ import numpy as np
 
 from cadfem.errors import InputError
 from cadfem.flexbody.io import interface_points
+from mbs.track.sleeper_recipe import SLEEPER_MODELS
 
-SLEEPER_MODELS = ("rigid", "flexible")
 #: the sleeper body's interfaces under the left / right rail (meshes/sleeper_B70.toml frame)
 SEAT_LEFT, SEAT_RIGHT = "rail_seat_1", "rail_seat_2"
 #: the sleeper frame in the track frame: x along the sleeper -> +y (to the right rail), y -> -x, z -> z
