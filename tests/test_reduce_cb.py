@@ -251,3 +251,48 @@ def test_blocked_solves_and_projection_match_one_block(bar, monkeypatch) -> None
         w1, w2 = np.diag(one[m].K)[nb:], np.diag(blocked.K)[nb:]
         assert w1.size == w2.size and (m > 0) == (w1.size > 0)
         assert np.all(np.abs(w1 - w2) <= BLOCK_TOL * w1)
+
+
+@pytest.mark.parametrize("kinds", [("rbe3", "rbe3"), ("rbe2", "rbe3")])
+def test_constraint_solves_without_the_stored_y_are_the_same(bar, kinds, monkeypatch) -> None:
+    """Y = K_p^-1 C^T is not stored above Y_KEEP_BYTES (long bodies with many rbe3 rows); the
+    solves then apply it by one more factorized solve. Both ways give the same solutions of
+    K x + C^T lam = f, C x = e (loaded and load-free blocks), and the same reduction. The
+    constraint modes of rbe3 interfaces carry no load: with Y stored they cost no solve beyond Y's."""
+    import cadfem.reduce.constrained as con
+
+    mesh, fe = bar
+    c = build_coupling(mesh.nodes, _interfaces(mesh, kinds, nodal=False))
+    nI = c.n_interior
+    K_II, M_II = fe.K[:nI, :nI], fe.M[:nI, :nI]
+    if c.n_eliminated:  # the rbe2 end eliminated: K_II of the transformed model
+        Kx = (c.T.T @ fe.K @ c.T).tocsr()
+        Mx = (c.T.T @ fe.M @ c.T).tocsr()
+        K_II, M_II = Kx[:nI, :nI], Mx[:nI, :nI]
+    Z = c.free_rigid_motions()
+    kept = con.ConstrainedSolver(K_II, M_II, c.C, Z)
+    bare = con.ConstrainedSolver(K_II, M_II, c.C, Z, keep_y=False)
+    assert kept.Y is not None and bare.Y is None
+    rng = np.random.default_rng(3)
+    nc = c.C.shape[0]
+    f, e = rng.standard_normal((nI, 5)), rng.standard_normal((nc, 5))
+    for args in ((f, None), (f, e), (np.zeros((nI, 5)), e), (f[:, 0], e[:, 0])):
+        a, b = kept.solve(*args), bare.solve(*args)
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(a).max()
+        x = a if a.ndim == 2 else a[:, None]
+        # the constraint rows hold exactly
+        ee = np.zeros((nc, x.shape[1])) if args[1] is None else np.reshape(args[1], (nc, -1))
+        assert np.abs(c.C @ x - ee).max() <= 1e-9 * max(1.0, np.abs(ee).max())
+    n0 = kept.n_solves
+    kept.solve(np.zeros((nI, 7)), rng.standard_normal((nc, 7)))
+    assert kept.n_solves == n0  # no load: -Y lam + Z a, no factorized solve
+    # the whole reduction, with Y applied by solves everywhere
+    ref = craig_bampton(fe.K, fe.M, c, n_modes=4, residual_vectors=True)
+    monkeypatch.setattr(con, "Y_KEEP_BYTES", 0)
+    red = craig_bampton(fe.K, fe.M, c, n_modes=4, residual_vectors=True)
+    nb = c.n_boundary
+    for A, B in ((ref.K[:nb, :nb], red.K[:nb, :nb]), (ref.M[:nb, :nb], red.M[:nb, :nb]),
+                 (ref.basis[:, :nb], red.basis[:, :nb])):
+        assert np.abs(A - B).max() <= 1e-10 * np.abs(A).max()
+    w1, w2 = np.diag(ref.K)[nb:], np.diag(red.K)[nb:]
+    assert np.all(np.abs(w1 - w2) <= BLOCK_TOL * w1)

@@ -18,6 +18,11 @@ system (nc + r unknowns lam, a)
     Z^T C^T lam = Z^T f,      C Z a - C Y lam = e - C K_p^-1 f,      Y = K_p^-1 C^T,
 
 so every solve costs one factorized solve plus O(nc + r) dense work; Y takes nc solves once.
+A load block that is zero (the constraint modes of rbe3 interfaces: unit values e, no load) needs
+no factorized solve at all: x = -Y lam + Z a. Y is dense (n, nc); where it would exceed
+y_keep_bytes() (an eighth of the memory; a 12.6 m rail with 630 rbe3 rows: 2.4 GB) it is not kept: only C Y is formed, a
+block of columns at a time, and each solve applies Y lam as one more factorized solve
+K_p^-1 C^T lam (the same solutions, twice the solves of a non-zero load).
 
 Eigenpairs of ``K phi = lambda M phi, C phi = 0`` use the solution operator of (1) for e = 0,
 ``OP = S M`` (the Green's operator of the constrained problem, M-self-adjoint), two ways:
@@ -32,6 +37,8 @@ Eigenpairs of ``K phi = lambda M phi, C phi = 0`` use the solution operator of (
 """
 
 from __future__ import annotations
+
+import os
 
 import numpy as np
 import scipy.linalg as sla
@@ -51,6 +58,20 @@ DENSE_LIMIT = 800
 SOLVE_BLOCK = 64
 #: Gram eigenvalues below this fraction of the largest drop a column as dependent
 DEPENDENT_RTOL = 1e-20
+#: Y = K_p^-1 C^T (n, nc) is kept in memory up to this size [bytes]; above it, it is applied by
+#: solves. None: an eighth of the machine's memory (y_keep_bytes)
+Y_KEEP_BYTES: int | None = None
+
+
+def y_keep_bytes() -> int:
+    """The largest Y kept in memory [bytes]: Y_KEEP_BYTES, or an eighth of the physical memory
+    (1 GiB where the system does not tell)."""
+    if Y_KEEP_BYTES is not None:
+        return int(Y_KEEP_BYTES)
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 8
+    except (AttributeError, ValueError, OSError):
+        return 1 << 30
 
 
 def pinned(K: sp.csr_matrix, Z: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray]:
@@ -82,8 +103,8 @@ def _grow(T: np.ndarray, col: np.ndarray) -> np.ndarray:
 
 
 def _by_column_blocks(f: np.ndarray | sp.spmatrix, n: int, solve) -> np.ndarray:
-    """(n, m) result of ``solve(f_block (n, b) dense, j0, j1)`` over SOLVE_BLOCK-column blocks of the
-    (n, m) right-hand sides f (dense, or sparse: densified one block at a time)."""
+    """(n, m) result of ``solve(f_block (k, b) dense, j0, j1) -> (n, b)`` over SOLVE_BLOCK-column
+    blocks of the (k, m) right-hand sides f (dense, or sparse: densified one block at a time)."""
     fc = sp.csc_matrix(f) if sp.issparse(f) else None
     m = f.shape[1]
     out = np.empty((n, m))
@@ -99,10 +120,11 @@ class ConstrainedSolver:
 
     K, M : (n, n) sparse K_II [N/m] and M_II [kg]; C : (nc, n) sparse constraint rows
     Z : (n, r) kernel of K (rigid motions free in K_II); backend : factorization backend
+    keep_y : keep Y = K_p^-1 C^T (n, nc) dense (None: when it takes at most y_keep_bytes())
     """
 
     def __init__(self, K: sp.csr_matrix, M: sp.csr_matrix, C: sp.csr_matrix, Z: np.ndarray,
-                 *, backend: str = "auto") -> None:
+                 *, backend: str = "auto", keep_y: bool | None = None) -> None:
         self.K = sp.csr_matrix(K)
         self.M = sp.csr_matrix(M)
         self.C = sp.csr_matrix(C)
@@ -116,10 +138,16 @@ class ConstrainedSolver:
         self.backend = self.factor.backend
         self.Z = Z
         self.n_solves = 0
-        # Y = K_p^-1 C^T (n, nc) dense, from the sparse C^T block by block
-        self.Y = _by_column_blocks(self.C.T.tocsc(), self.n, lambda fb, j0, j1: self._solve_raw(fb))
+        # Y = K_p^-1 C^T (n, nc) dense, from the sparse C^T block by block (or only C Y)
+        Ct = self.C.T.tocsc()
+        self.Y: np.ndarray | None = None
+        if (8 * self.n * nc <= y_keep_bytes()) if keep_y is None else keep_y:
+            self.Y = _by_column_blocks(Ct, self.n, lambda fb, j0, j1: self._solve_raw(fb))
         if nc or r:
-            CY = np.asarray(self.C @ self.Y)
+            if self.Y is not None:
+                CY = np.asarray(self.C @ self.Y)
+            else:
+                CY = _by_column_blocks(Ct, nc, lambda fb, j0, j1: np.asarray(self.C @ self._solve_raw(fb)))
             CZ = np.asarray(self.C @ Z)
             A = np.zeros((nc + r, nc + r))
             A[:r, :nc] = CZ.T  # Z^T C^T
@@ -159,7 +187,7 @@ class ConstrainedSolver:
         return _by_column_blocks(f, self.n, lambda fb, j0, j1: self._solve_block(fb, None if e is None else e[:, j0:j1]))
 
     def _solve_block(self, f: np.ndarray, e: np.ndarray | None = None) -> np.ndarray:
-        xf = self._solve_raw(f)
+        xf = self._solve_raw(f) if f.any() else np.zeros(f.shape)
         if self._lu is None:
             return xf
         nc = self.C.shape[0]
@@ -169,7 +197,8 @@ class ConstrainedSolver:
             rhs_bot = rhs_bot + e
         sol = sla.lu_solve(self._lu, np.concatenate([rhs_top, rhs_bot], axis=0))
         lam, a = sol[:nc], sol[nc:]
-        return xf - self.Y @ lam + self.Z @ a
+        Ylam = self.Y @ lam if self.Y is not None else self._solve_raw(np.asarray(self.C.T @ lam))
+        return xf - Ylam + self.Z @ a
 
     def modes(self, n_modes: int, *, tol: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The n_modes lowest constrained eigenpairs: omega2 (m,), phi (n, m) M-orthonormal, residuals (m,)."""
