@@ -283,3 +283,40 @@ def test_repeated_loading_friction_hysteresis_by_hand(coarse_lab_body):  # noqa:
     assert summarize(sol, setup)["rail_foot_lateral_mm"] == pytest.approx(rows[-1]["rail_foot_lateral_mm"])
     one = solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load])
     assert summarize(one, setup)["rail_foot_lateral_mm"] == pytest.approx(u_peak * 1e3, rel=2e-3)
+
+
+@pytest.mark.parametrize("category", ["C", "E"])
+def test_friction_slip_needs_no_commit_within_a_half_cycle(fake_lab_body, monkeypatch, category):  # noqa: F811
+    """The pad's friction keeps its slip fixed within a load ramp and commits it at the ramp's end
+    (solve_rail_on_seats): exact where every sliding point moves one way through the ramp. Checked
+    against the incremental law, which commits the slip after every one of 16 load steps, with a
+    friction low enough (mu = 0.03) that the pad slides: the same equilibrium (displacements to
+    1e-6; the pad shear force to the friction law's regularization)."""
+    import mbs.track.assembly as asm
+    from mbs.analyses import labtest
+    from mbs.track.seat_forces import REGULARIZATION
+
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
+    inp = labtest.input_from_options({"category": category, "clamp": "skl21", "pad": "zw700",
+                                      "fastening.pad.friction": "0.03"})
+    ramp = labtest.run_labtest(inp)
+    assert ramp["element_forces"]["pad_shear_sliding"]
+    whole = asm._static
+
+    def incremental(system, seats, K_other, q, *, load_steps, tol, start=0.0, end=1.0, **kw):
+        total, n = 0, 16
+        for i in range(n):
+            a, b = start + (end - start) * i / n, start + (end - start) * (i + 1) / n
+            q, it = whole(system, seats, K_other, q, load_steps=1, tol=tol, start=a, end=b, **kw)
+            seats.commit(system.marker_states(q, np.zeros(system.n_v)))
+            total += it
+        return q, total
+
+    monkeypatch.setattr(asm, "_static", incremental)
+    inc = labtest.run_labtest(inp)
+    for key in ("rail_head_lateral_mm", "rail_foot_lateral_mm", "rail_rotation_deg"):
+        assert inc[key] == pytest.approx(ramp[key], rel=1e-6, abs=1e-9)
+    # a sliding point keeps REGULARIZATION (1e-6) of its stiffness on (m - slip), and the two laws
+    # commit different slips on the way: its force differs by that share of k slip (here ~2e-6 of mu N)
+    assert inc["element_forces"]["pad_shear_N"]["y"] == pytest.approx(ramp["element_forces"]["pad_shear_N"]["y"],
+                                                                      rel=10 * REGULARIZATION)
