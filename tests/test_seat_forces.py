@@ -82,3 +82,30 @@ def test_blocked_tangent_equals_the_dense_formula():
     # the compiled measures equal the numpy formula (random markers and offsets, every axis and sign)
     for got, want in zip(seat.raw_measures(ms), seat.raw_measures_reference(ms)):
         assert np.abs(got - want).max() <= 1e-13 * max(np.abs(want).max(), 1.0)
+
+
+@pytest.mark.parametrize("cant", [0.0, np.arctan(1.0 / 40.0), np.arctan(1.0 / 10.0)])
+def test_foot_roll_of_strips_is_measured_in_the_inclined_seat(cant):
+    """A rigid turn theta about x (the rail's axis) of a foot on a seat inclined by ``cant``: the
+    strips' roll is sin(theta) in the seat's axes, the same for any inclination (a slope of the
+    vertical displacements instead would read it cos(cant) too small on an inclined seat)."""
+    from types import SimpleNamespace
+
+    from mbs.track.assembly import SolvedRail
+    from mbs.track.fastening import FootStrips
+
+    c, s = np.cos(cant), np.sin(cant)
+    A = np.array([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])  # seat axes (columns) in the track frame
+    y = np.array([-0.06, -0.02, 0.02, 0.06])
+    p0 = (A @ np.vstack([np.zeros(4), y, np.zeros(4)])).T  # strip references on the seat plane
+    theta = 2e-3
+    ct, st = np.cos(theta), np.sin(theta)
+    R = A @ np.array([[1.0, 0.0, 0.0], [0.0, ct, -st], [0.0, st, ct]]) @ A.T  # about x (the seat's x)
+    p1 = p0 @ R.T
+    strips = FootStrips(tuple(range(4)), tuple(y), (-0.075, -0.04, 0.0, 0.04, 0.075), tuple(A[:, 2]))
+    q0, q1 = np.zeros(1), np.ones(1)
+    rail = SimpleNamespace(strips=(strips,), q0=q0,
+                           markers=lambda q: SimpleNamespace(pos=p1 if q is q1 else p0))
+    d, roll = SolvedRail.foot_motion(rail, 0, q1)
+    assert roll == pytest.approx(st, rel=1e-12)
+    assert d == pytest.approx((p1 - p0).mean(axis=0), abs=1e-15)

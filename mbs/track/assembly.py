@@ -102,9 +102,9 @@ class SolvedRail:
 
     def foot_motion(self, seat: int, q: np.ndarray | None = None) -> tuple[np.ndarray, float]:
         """(displacement (3,) [m], roll [rad]) of the foot underside of seat ``seat`` over its strips:
-        the mean of the strip references' displacements and the least-squares slope of their
-        vertical displacements w across the foot, roll = sum (y - y_m) w / sum (y - y_m)^2 (+ turns
-        the head towards +y, z down)."""
+        the mean of the strip references' displacements (global frame) and the least-squares slope
+        of their displacements w along the seat's z axis across the foot, roll = sum (y - y_m) w /
+        sum (y - y_m)^2 (+ turns the head towards +y, z down)."""
         st = self.strips[seat] if seat < len(self.strips) else None
         if st is None:
             raise InputError(f"rail seat {seat}: no foot strips (an rbe2 seat: use its interface marker)")
@@ -113,7 +113,8 @@ class SolvedRail:
         d = now.pos[idx] - ref.pos[idx]
         y = np.asarray(st.y_ref_m)
         yc = y - y.mean()
-        return d.mean(axis=0), float(np.sum(yc * d[:, 2]) / np.sum(yc**2))
+        w = d @ np.asarray(st.z_axis)
+        return d.mean(axis=0), float(np.sum(yc * w) / np.sum(yc**2))
 
     def element_outputs(self, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(force [N], measure [m]) of every seat element at q."""
@@ -301,7 +302,9 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
                 raise InputError(f"rail seat {name}: give >= 2 foot strips ordered from y < 0 to y > 0 "
                                  f"(reference y: {', '.join(f'{v * 1e3:.1f}' for v in y_ref)} mm)")
             edges = np.concatenate([[-0.5 * b], 0.5 * (y_ref[1:] + y_ref[:-1]), [0.5 * b]])
-            strips = FootStrips(tuple(idx), tuple(float(v) for v in y_ref), tuple(float(v) for v in edges))
+            z_seat = ms0.axes[ia][:, 2]
+            strips = FootStrips(tuple(idx), tuple(float(v) for v in y_ref), tuple(float(v) for v in edges),
+                                (float(z_seat[0]), float(z_seat[1]), float(z_seat[2])))
         strips_all.append(strips)
         parts.append(add_rail_seat(spec, setup, ia, ib, i, label=name, strips=strips))
     seats = SeatForces(spec, setup.pad_table(), np.zeros(len(spec)), ())

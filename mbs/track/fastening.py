@@ -80,11 +80,14 @@ class FootStrips:
     markers : (n,) marker index of each strip's rbe3 interface, gauge side (y < 0) first
     y_ref_m : (n,) lateral position of each strip's reference point (rail frame) [m]
     y_edges_m : (n + 1,) lateral strip boundaries [m], increasing
+    z_axis : (3,) the seat's z axis at the start (global frame): the foot's roll is the slope of the
+        strips' displacements along it (an inclined seat's, not the vertical)
     """
 
     markers: tuple[int, ...]
     y_ref_m: tuple[float, ...]
     y_edges_m: tuple[float, ...]
+    z_axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
 
     def locate(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(marker index (N,), offset from the strip reference (N,) [m]) of lateral positions y (N,) [m]."""
