@@ -3,7 +3,7 @@
     python pipeline.py track-section --scenario typical-C --clamp skl14 --pad zw700 --out DIR
     python pipeline.py track-section --scenario limit-E --clamp skl21 --pad zw700 --lateral-stiffness-kN-mm 70 \\
         --compare-lab --out DIR
-    python pipeline.py track-section --scenario prudhomme --clamp skl21 --pad zw687 \
+    python pipeline.py track-section --scenario prudhomme --clamp skl21 --pad zw687 \\
         --set sleepers.ballast.vertical_N_per_m=80e6 --set fastening.pad.friction=0.3 --out DIR
 
 Writes ``DIR/track-section-<scenario>-<clamp>-<pad>.json`` with ``rail_head_lateral_mm`` (the
