@@ -72,13 +72,6 @@ class ForceSet(ABC):
         return list(zip(marker_body[self.ia].tolist(), marker_body[self.ib].tolist()))
 
 
-def scatter(n_v: int, cols_a: np.ndarray, ga: np.ndarray, cols_b: np.ndarray, gb: np.ndarray) -> np.ndarray:
-    """(n_v,) sum of per-element contributions ga (N, W) at columns cols_a (N, W) and gb at cols_b."""
-    idx = np.concatenate([cols_a.ravel(), cols_b.ravel()])
-    val = np.concatenate([ga.ravel(), gb.ravel()])
-    return np.bincount(idx, weights=val, minlength=n_v)[:n_v]
-
-
 def relative_axis_measures(ms: MarkerStates, ia: np.ndarray, ib: np.ndarray, axes: np.ndarray
                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Components of d = r_b - r_a along marker a's axes ``axes`` (n_ax,) (0 = x, 1 = y, 2 = z).

@@ -13,7 +13,8 @@ torques at rail interfaces. Two static stages, as in the laboratory:
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+import math
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -132,31 +133,45 @@ MARKER_CACHE = 6
 MAX_CYCLES = 1000
 #: Newton steps below this share of the coordinates' size end a stage (round-off level)
 STEP_TOL = 1e-13
+#: a kept tangent factorization is renewed where an iteration leaves more than this share of the
+#: residual (its convergence no longer fast); 0 renews it at every iteration (full Newton)
+REFRESH_RATIO = 0.25
 
 
-def _tangent_solve(K: np.ndarray, Q: np.ndarray) -> np.ndarray:
-    """K^-1 Q for the quasi-Newton tangent K (n, n): Cholesky of its upper triangle (the bodies,
-    bushings and seat laws give a symmetric positive definite tangent; the finite-difference part
-    is symmetric to its round-off), else LU, else least squares (a singular tangent)."""
+def _tangent_factor(K: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """The solve Q -> K^-1 Q for the quasi-Newton tangent K (n, n): Cholesky of its upper triangle
+    (the bodies, bushings and seat laws give a symmetric positive definite tangent; the
+    finite-difference part is symmetric to its round-off), else LU, else least squares (a
+    singular tangent)."""
     try:
-        return scipy.linalg.cho_solve(scipy.linalg.cho_factor(K, check_finite=False), Q, check_finite=False)
+        c = scipy.linalg.cho_factor(K, check_finite=False)
+        return lambda Q: scipy.linalg.cho_solve(c, Q, check_finite=False)
     except np.linalg.LinAlgError:
         pass
     try:
-        return np.linalg.solve(K, Q)
-    except np.linalg.LinAlgError:
-        return np.linalg.lstsq(K, Q, rcond=1e-12)[0]
+        lu = scipy.linalg.lu_factor(K, check_finite=False)
+    except (np.linalg.LinAlgError, ValueError):
+        lu = None
+    if lu is not None and np.all(np.isfinite(lu[0])) and np.abs(np.diag(lu[0])).min() > 0.0:
+        return lambda Q: scipy.linalg.lu_solve(lu, Q, check_finite=False)
+    return lambda Q: np.linalg.lstsq(K, Q, rcond=1e-12)[0]
 
 
 def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, *, load_steps: int,
             tol: float, max_iterations: int = 60, start: float = 0.0, end: float = 1.0) -> tuple[np.ndarray, int]:
     """Static equilibrium ``Q(q; s) = 0`` for the load factor s stepping from ``start`` to ``end``
     (n steps; 0 -> 1 loads, 1 -> 0 unloads) by Newton with the tangent ``K_other +
-    seats.tangent(q)`` (K_other: the constant stiffness of the bodies and the other force sets, by
-    finite differences once); a step that fails is halved (up to 8 times)."""
+    seats.tangent(q)`` (K_other: the constant stiffness of the bodies and the other force sets,
+    analytic or by finite differences once); a step that fails is halved (up to 8 times).
+
+    Modified Newton: a factorized tangent is kept, across load steps too, while each iteration
+    cuts the residual by REFRESH_RATIO at least; where it does not, the tangent is formed and
+    factorized anew at the current state (full Newton wherever the contact states keep changing).
+    The converged state is the same (the residual test does not depend on the tangent)."""
     n = system.n_v
     v0 = np.zeros(n)
     total, t_done, dt, splits = 0, 0.0, 1.0 / load_steps, 0
+    solve: Callable[[np.ndarray], np.ndarray] | None = None
     while t_done < 1.0 - 1e-12:
         t = min(1.0, t_done + dt)
         s = start + (end - start) * t
@@ -170,13 +185,18 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
                     float(np.abs(Q0).max()) * 1e-3, 1e-9)
         if start != 0.0:
             scale = max(scale, float(np.abs(system.forces(0.0, q, v0, load_factor=start) - Q0).max()))
+        r_prev = math.inf
         for _ in range(max_iterations):
             ev = system.evaluate(0.0, qt, v0, jacobian=False, load_factor=s)
-            if np.abs(ev.Q).max() <= tol * scale:
+            r = float(np.abs(ev.Q).max())
+            if r <= tol * scale:
                 ok = True
                 break
-            K = K_other + seats.tangent(ev.ms, n, s)
-            dx = _tangent_solve(K, ev.Q)
+            if solve is None or r > REFRESH_RATIO * r_prev:
+                # a new tangent where the last one no longer cuts the residual fast (modified Newton)
+                solve = _tangent_factor(K_other + seats.tangent(ev.ms, n, s))
+            r_prev = r
+            dx = solve(ev.Q)
             if not np.all(np.isfinite(dx)):
                 break
             qt = system.retract(qt, dx)
@@ -189,6 +209,7 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
         if ok:
             q, t_done = qt, t
         else:
+            solve = None
             splits += 1
             dt *= 0.5
             if splits > 8:

@@ -37,7 +37,7 @@ import numpy as np
 from cadfem.errors import InputError
 from mbs.bodies.markers import MarkerStates
 from mbs.forces import kernels
-from mbs.forces.base import Entry, ForceSet, scatter
+from mbs.forces.base import Entry, ForceSet
 from mbs.forces.table import Table1D
 from mbs.forces.tangent import block_tangent
 
@@ -229,8 +229,7 @@ class SeatForces(ForceSet):
                            load_factor: float = 1.0) -> np.ndarray:
         m, ga, gb = self.measures(ms)
         f = self.forces(m, load_factor if self.preload_scaled else 1.0)
-        cols_a, cols_b = ms.cols[self.ia], ms.cols[self.ib]
-        return -scatter(n_v, cols_a, f[:, None] * ga, cols_b, f[:, None] * gb)
+        return kernels.scatter_forces(f[:, None], ga[:, None], gb[:, None], ms.cols, self.ia, self.ib, n_v, -1.0)
 
     def outputs(self, t: float, ms: MarkerStates, v: np.ndarray) -> dict[str, np.ndarray]:
         m = self.measures(ms)[0]
