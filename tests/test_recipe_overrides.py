@@ -58,7 +58,7 @@ def test_bad_sleeper_recipe_names_the_value(tmp_path, old, new, words):
     ({"ballast.stiffness": 1.0}, ["ballast.stiffness", "no such key", "vertical_N_per_m"]),
     ({"rails.gauge": 1.0}, ["[rails] is not a table", "ballast"]),
     ({"ballast": 1.0}, ["SECTION.KEY"]),
-    ({"ballast.width_m": "-1"}, ["[ballast] width_m", "physical range"]),
+    ({"ballast.width_m": "-1"}, ["(set: ballast.width_m)", "[ballast] width_m", "physical range"]),
 ])
 def test_bad_override_names_the_key(overrides, words):
     with pytest.raises(InputError) as exc:

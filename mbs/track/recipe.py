@@ -160,7 +160,7 @@ def load_fastening_recipe(path: Path | str | None = None, overrides: Mapping[str
     """Read and validate a fastening recipe; ``overrides`` map dotted keys to values (or strings)."""
     p = Path(path) if path is not None else DEFAULT_RECIPE
     data = apply_overrides(read_toml(p, "fastening recipe"), overrides, p)
-    _validate(data, str(p))
+    _validate(data, described(p, overrides))
     return FasteningRecipe(p, data, tuple((overrides or {}).items()))
 
 
@@ -168,10 +168,16 @@ def override_recipe(recipe: FasteningRecipe, overrides: Mapping[str, Any] | None
     """A validated copy of ``recipe`` with ``overrides`` (dotted keys) set on top of its data."""
     if not overrides:
         return recipe
-    data = apply_overrides(recipe.data, overrides, recipe.path)
-    _validate(data, str(recipe.path))
     merged = {**dict(recipe.overrides), **overrides}
+    data = apply_overrides(recipe.data, overrides, recipe.path)
+    _validate(data, described(recipe.path, merged))
     return FasteningRecipe(recipe.path, data, tuple(merged.items()))
+
+
+def described(path: Path | str, overrides: Mapping[str, Any] | None) -> str:
+    """The recipe's name in messages: its file, and the keys set on top of it (a refused value
+    may come from ``--set`` or a sweep parameter rather than the file)."""
+    return f"{path} (set: {', '.join(map(str, overrides))})" if overrides else str(path)
 
 
 def read_toml(path: Path, what: str) -> dict[str, Any]:

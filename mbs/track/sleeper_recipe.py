@@ -20,6 +20,7 @@ from mbs.track.recipe import (
     apply_overrides,
     check_numbers,
     check_tables,
+    described,
     read_toml,
 )
 
@@ -76,5 +77,5 @@ def load_sleeper_recipe(path: Path | str | None = None, overrides: Mapping[str, 
     mbs/track/recipes/track_sleepers.toml), with ``overrides`` (dotted keys -> values) applied."""
     p = Path(path) if path is not None else SLEEPER_RECIPE
     data = apply_overrides(read_toml(p, "track recipe"), overrides, p)
-    validate_sleeper_recipe(data, str(p))
+    validate_sleeper_recipe(data, described(p, overrides))
     return data
