@@ -166,12 +166,26 @@ def handler(args: argparse.Namespace) -> int:
 
 
 def run_default(out: Path) -> StageReport:
+    """The rail against Table 5 (calibrated E beside) and the B 70 sleeper against Table 6."""
     from cadfem.atomic import write_json
     from cadfem.recipe import component_recipe
+    from cadfem.validate.sleeper import validate_sleeper
 
     result = validate(component_recipe("rail"), calibrate=True)
     path = write_json(out / "rail.validate.json", result)
-    rows = [("hammer test mean |error| [%]", f"{result['mean_abs_error_pct']:.2f}"),
-            ("hammer test max |error| [%]", f"{result['max_abs_error_pct']:.2f}"),
-            ("calibrated E [GPa]", f"{result['calibrated_E_Pa'] / 1e9:.1f}")]
-    return StageReport("validate rail", [path], rows)
+    rows = [("rail hammer test (Table 5) mean |error| [%]", f"{result['mean_abs_error_pct']:.2f}"),
+            ("rail hammer test (Table 5) max |error| [%]", f"{result['max_abs_error_pct']:.2f}"),
+            ("rail calibrated E [GPa]", f"{result['calibrated_E_Pa'] / 1e9:.1f}")]
+    srec = component_recipe("sleeper")
+    sleeper = validate_sleeper(srec)
+    cited = srec.raw.get("reference", {}).get("mass_kg")
+    spath = write_json(out / "sleeper.validate.json", sleeper)
+    errs = sleeper["max_abs_error_pct"]
+    rows += [(f"sleeper hammer test (Table 6) max |error|, {' / '.join(errs)} [%]",
+              " / ".join(f"{v:.2f}" for v in errs.values())),
+             ("sleeper elastic-pads modes 1-4 [Hz] (study)",
+              ", ".join(f"{r['computed_hz']:.0f} ({r['measured_hz']:g})" for r in sleeper["rows"]
+                        if r["support"] == "elastic-pads" and r["measured_hz"] is not None)),
+             ("sleeper mass [kg]", f"{sleeper['mass_kg']:.1f}" + (f" (manufacturer {cited:g})" if cited else "")),
+             ("sleeper E [GPa]", f"{sleeper['E_Pa'] / 1e9:.1f}")]
+    return StageReport("validate", [path, spath], rows)
