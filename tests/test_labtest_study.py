@@ -44,7 +44,10 @@ LUMPED = {"lateral_stiffness_kN_mm": "70"}
 
 def test_table15_foot_displacements(case):
     """Every given cell of Table 15 within the issue's 0.15 mm (every clamp: the lumped lateral
-    model needs the preload results only)."""
+    model needs the preload results only); the table of ``pipeline.py run`` (mbs.analyses.lab_tables)
+    holds every cell, the study's beside."""
+    from mbs.analyses.lab_tables import deviation_summary, table14_15
+
     worst = 0.0
     for (cat, clamp), cells in TABLE15_FOOT_MM.items():
         for pad, ref in zip(PADS, cells):
@@ -52,6 +55,13 @@ def test_table15_foot_displacements(case):
                 got = case(category=cat, clamp=clamp, pad=pad.lower(), **LUMPED)["rail_foot_lateral_mm"]
                 worst = max(worst, abs(got - ref))
     assert worst <= 0.15
+    rows = table14_15()
+    assert len(rows) == 27
+    foot = deviation_summary(rows, "foot", 0.15)
+    assert foot["cells"] == foot["within"] == sum(v is not None for c in TABLE15_FOOT_MM.values() for v in c)
+    assert foot["largest_mm"] == pytest.approx(worst, abs=1e-12)
+    head = deviation_summary(rows, "head", 0.3)
+    assert head["cells"] == 21 and head["largest_at"] is not None
 
 
 def test_orderings_of_pads_and_clamps(case):

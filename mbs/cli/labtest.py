@@ -103,21 +103,29 @@ def handler(args: argparse.Namespace) -> int:
 
 
 def run_default(out: Path) -> StageReport:
-    """Category C, Skl 14 on Zw 687 and Zw 700 with the lumped 70 kN/mm, beside Tables 14 and 15.
+    """Tables 14 and 15 (categories C, D, E; Skl 14, 21, 28; Zw 687, 700, 1000; the lumped
+    70 kN/mm of the study) beside the study's: every cell into ``labtest-tables14-15.json``, the
+    category C Skl 14 cells and the deviations on the study's cells in the run table.
 
-    On a cold cache this runs the Skl 14 preload analysis first (minutes); later runs reuse it.
+    On a cold cache this runs the three clamps' preload analyses first (minutes); later runs reuse
+    them.
     """
-    from mbs.analyses.labtest import input_from_options, run_labtest
-    from mbs.track.data.study_tables import TABLE14_HEAD_MM, TABLE15_FOOT_MM
+    from cadfem.atomic import write_json
+    from mbs.analyses.lab_tables import STUDY_LATERAL, deviation_summary, table14_15
 
-    paths, rows, ok = [], [], True
-    for i, pad in enumerate(("zw687", "zw700")):
-        s = run_labtest(input_from_options({"category": "C", "clamp": "skl14", "pad": pad,
-                                            "lateral-stiffness-kN-mm": "70"}))
-        paths.append(write_result(s, out))
-        head, foot = TABLE14_HEAD_MM[("C", "skl14")][i], TABLE15_FOOT_MM[("C", "skl14")][i]
-        label = f"C Skl 14 {pad.replace('zw', 'Zw ')} 70 kN/mm"
-        rows += [(f"{label}: rail head lateral [mm]", f"{s['rail_head_lateral_mm']:.2f} (study {head:g})"),
-                 (f"{label}: rail foot lateral [mm]", f"{s['rail_foot_lateral_mm']:.2f} (study {foot:g})")]
-        ok = ok and s["rail_head_lateral_mm"] > 0.0
-    return StageReport(NAME, paths, rows, ok=ok)
+    cells = table14_15()
+    head, foot = deviation_summary(cells, "head", 0.3), deviation_summary(cells, "foot", 0.15)
+    out.mkdir(parents=True, exist_ok=True)
+    path = write_json(out / "labtest-tables14-15.json",
+                      {"options": dict(STUDY_LATERAL), "cells": cells, "table14_head": head, "table15_foot": foot})
+    rows = []
+    for c in cells:
+        if (c["category"], c["clamp"]) == ("C", "skl14") and c["head_study_mm"] is not None:
+            label = f"C Skl 14 {c['pad'].replace('Zw', 'Zw ')} 70 kN/mm"
+            rows += [(f"{label}: rail head lateral [mm]", f"{c['head_mm']:.2f} (study {c['head_study_mm']:g})"),
+                     (f"{label}: rail foot lateral [mm]", f"{c['foot_mm']:.2f} (study {c['foot_study_mm']:g})")]
+    for title, s in (("Table 14 head", head), ("Table 15 foot", foot)):
+        rows.append((f"{title}: cells within {s['tolerance_mm']:g} mm of the study's",
+                     f"{s['within']} of {s['cells']}; largest |dev| {s['largest_mm']:.2f} mm ({s['largest_at']})"))
+    ok = all(c["head_mm"] > 0.0 for c in cells)
+    return StageReport(NAME, [path], rows, ok=ok)
