@@ -189,3 +189,33 @@ def test_component_cache_is_filled_once_by_parallel_workers(tmp_path):
         paths = pool.map(_worker, [(req, tmp_path), (req, tmp_path)])
     assert paths[0] == paths[1]
     assert (tmp_path / "calls.txt").read_text().count("1") == 1
+
+
+def test_measured_pad_curve_runs_the_lab_test(fake_lab_body, monkeypatch, tmp_path):  # noqa: F811
+    """``--pad FILE.csv``: a measured curve written from the Zw 700 table gives the built-in
+    Zw 700 lab test to round-off (lumped and component lateral models); the JSON names the pad
+    by the file's stem and its source; a curve twice as stiff rolls the rail less."""
+    import pipeline
+    from cadfem.data.rail_pads import rail_pad
+    from mbs.analyses import labtest
+
+    monkeypatch.setattr(labtest, "lab_rail_body", fake_lab_body)
+    ref = rail_pad("Zw700")
+    rows = "".join(f"{float(d) * 1e3!r},{float(f) / 1e3!r}\n" for d, f in zip(ref.deflection_m, ref.force_N))
+    p, stiff = tmp_path / "My Pad.csv", tmp_path / "stiff.csv"
+    p.write_text("deflection_mm,force_kN\n" + rows)
+    stiff.write_text("deflection_mm,force_kN\n" + "".join(
+        f"{float(d) * 1e3!r},{2.0 * float(f) / 1e3!r}\n" for d, f in zip(ref.deflection_m, ref.force_N)))
+    for extra in ({"lateral-stiffness-kN-mm": "70"}, {}):
+        base = {"category": "C", "clamp": "skl21", **extra}
+        built = labtest.sweep_case({**base, "pad": "zw700"})
+        measured = labtest.sweep_case({**base, "pad": str(p)})
+        assert measured == pytest.approx(built, rel=1e-9, abs=1e-12)
+        assert labtest.sweep_case({**base, "pad": str(stiff)})["rail_rotation_deg"] < built["rail_rotation_deg"]
+    assert pipeline.main(["labtest", "--category", "C", "--clamp", "skl21", "--pad", str(p), "--lateral-stiffness-kN-mm",
+                          "70", "--out", str(tmp_path / "out")]) == 0
+    data = json.loads((tmp_path / "out" / "labtest-C-skl21-my_pad.json").read_text())
+    assert data["pad"] == "My Pad" and data["fastening"]["pad_source"].startswith("measured: My Pad.csv")
+    assert data["fastening"]["pad_secant_kN_mm"] == pytest.approx(69.0, rel=1e-9)
+    with pytest.raises(InputError, match="FILE.csv"):
+        labtest.sweep_case({"category": "C", "clamp": "skl21", "pad": "zw701"})

@@ -104,3 +104,55 @@ def test_summary_and_bad_input() -> None:
     with pytest.raises(InputError, match="increase strictly"):
         RailPad("bad", 0.18, 0.15, 0.01, np.array([0.0, 0.001, 0.0005]), np.array([0.0, 1.0, 2.0]),
                 1.0, 1.0, "test")
+
+
+def _cell(v) -> str:
+    return str(v) if isinstance(v, str) else repr(float(v))
+
+
+def _write_curve(path, d_mm, F_kN, header="deflection_mm,force_kN") -> None:
+    path.write_text("# a measured loading branch\n" + header + "\n"
+                    + "".join(f"{_cell(d)},{_cell(f)}\n" for d, f in zip(d_mm, F_kN)))
+
+
+def test_measured_curve_reads_back_the_built_in_table(tmp_path) -> None:
+    """A curve written from the Zw 700 table reads back to the same table (full precision),
+    secant and rotational stiffness; columns in any order, extra columns ignored; a curve without
+    the origin gets (0, 0) added."""
+    from cadfem.data.rail_pads import pad_from_csv
+
+    ref = rail_pad("Zw700")
+    p = tmp_path / "zw700 measured.csv"
+    _write_curve(p, ref.deflection_m * 1e3, ref.force_N / 1e3)
+    pad = pad_from_csv(p)
+    assert pad.name == "zw700 measured" and pad.source.startswith("measured:")
+    np.testing.assert_allclose(pad.deflection_m, ref.deflection_m, rtol=1e-15, atol=0.0)
+    np.testing.assert_allclose(pad.force_N, ref.force_N, rtol=1e-15, atol=0.0)
+    assert pad.secant_N_per_m == pytest.approx(TABLE1["Zw700"], rel=1e-12)
+    assert rotational_stiffness(pad, 20e3) == pytest.approx(rotational_stiffness(ref, 20e3), rel=1e-12)
+    q = tmp_path / "swapped.csv"
+    q.write_text("force_kN,note,deflection_mm\n" + "".join(
+        f"{_cell(f)},x,{_cell(d)}\n" for d, f in zip(ref.deflection_m[1:] * 1e3, ref.force_N[1:] / 1e3)))
+    np.testing.assert_allclose(pad_from_csv(q).force_N, ref.force_N, rtol=1e-15, atol=0.0)
+
+
+@pytest.mark.parametrize("rows, header, words", [
+    ([(0.0, 0.0), (1.0, 30.0), (2.0, 80.0)], "d_mm,force_kN", ["lacks deflection_mm", "d_mm"]),
+    ([(0.0, 0.0), (1.0, "x"), (2.0, 80.0)], None, ["line 4", "force_kN = 'x' is not a number"]),
+    ([(0.0, 0.0), (1.0, 30.0), (0.9, 80.0)], None, ["0.9 mm / 80 kN", "strictly increasing"]),
+    ([(0.0, 0.0), (1.0, 30.0), (2.0, 60.0)], None, ["ends at 60 kN", "68 kN"]),
+    ([(0.0, 0.0), (1.0, -3.0)], None, ["force_kN = '-3.0'", ">= 0"]),
+    ([], None, ["at least two points"]),
+])
+def test_bad_measured_curve_names_the_row(tmp_path, rows, header, words) -> None:
+    from cadfem.data.rail_pads import pad_from_csv
+
+    p = tmp_path / "pad.csv"
+    _write_curve(p, [r[0] for r in rows], [r[1] for r in rows], header or "deflection_mm,force_kN")
+    with pytest.raises(InputError) as exc:
+        pad_from_csv(p)
+    assert str(p) in str(exc.value)
+    for w in words:
+        assert w in str(exc.value)
+    with pytest.raises(InputError, match="does not exist"):
+        pad_from_csv(tmp_path / "none.csv")

@@ -26,6 +26,14 @@ def add_out_arg(parser: argparse.ArgumentParser) -> None:
                         help="output folder (default: out/)")
 
 
+def file_tag(name: str) -> str:
+    """``name`` as a part of an output file name: lower case, every character but letters, digits,
+    ``.``, ``_`` and ``-`` replaced by ``_`` (a measured pad curve's stem may hold spaces)."""
+    import re
+
+    return re.sub(r"[^a-z0-9._-]", "_", str(name).lower())
+
+
 def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     """A plain text table with right-aligned numeric columns."""
     cells = [[_fmt(c) for c in row] for row in rows]

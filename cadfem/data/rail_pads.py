@@ -25,8 +25,10 @@ preload ``P`` (the clamps) and a rotation ``theta`` the deflection is ``d0 + the
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 from types import MappingProxyType
 
 import numpy as np
@@ -54,7 +56,8 @@ class RailPad:
     deflection_m : (k,) increasing deflections [m], starting at 0
     force_N : (k,) increasing compressive forces [N], starting at 0
     secant_N_per_m : the Table 1 secant stiffness the table reproduces between F1 and F2 [N/m]
-    exponent : n of the constructing law F = C d^n
+        (a measured curve's own secant)
+    exponent : n of the constructing law F = C d^n (nan for a measured curve)
     source : where the numbers come from
     """
 
@@ -136,6 +139,76 @@ _PADS = MappingProxyType(
 PAD_NAMES: tuple[str, ...] = tuple(_PADS)
 
 
+#: the built-in pads' footprint [m] (assumed), also that of a measured curve by default
+PAD_LENGTH_M, PAD_WIDTH_M = 0.180, 0.150
+#: the columns of a measured pad curve (pad_from_csv)
+CSV_COLUMNS = ("deflection_mm", "force_kN")
+
+
+def pad_from_csv(path: str | Path, *, length_m: float = PAD_LENGTH_M, width_m: float = PAD_WIDTH_M,
+                 thickness_m: float = 0.007) -> RailPad:
+    """A rail pad from a measured static characteristic (e.g. DBS 918 235 / EN 13146-9): a CSV with
+    the header columns ``deflection_mm`` and ``force_kN`` (any order, other columns ignored, ``#``
+    comment lines allowed), the loading branch, deflection and force strictly increasing. A curve
+    that does not start at (0, 0) gets that point added; it must reach F2 = 68 kN so that the
+    DBS 918 235 secant (18-68 kN) is defined. The name is the file's stem; footprint as given.
+
+    Bad files are refused naming the file, the row and the column."""
+    import csv
+
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except FileNotFoundError:
+        raise InputError(f"rail pad curve {p} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"rail pad curve {p}: cannot be read ({exc})") from None
+    lines = [(i, ln) for i, ln in enumerate(text.splitlines(), start=1) if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        raise InputError(f"rail pad curve {p}: empty (give the header {','.join(CSV_COLUMNS)} and the points)")
+    header = [h.strip() for h in next(csv.reader([lines[0][1]]))]
+    missing = [c for c in CSV_COLUMNS if c not in header]
+    if missing:
+        raise InputError(f"{p}: line {lines[0][0]}: the header lacks {', '.join(missing)} (columns found: "
+                         f"{', '.join(header)}; give {','.join(CSV_COLUMNS)}: deflection in mm, force in kN)")
+    cols = [header.index(c) for c in CSV_COLUMNS]
+    data = []
+    for lineno, ln in lines[1:]:
+        row = next(csv.reader([ln]))
+        vals = []
+        for c, name in zip(cols, CSV_COLUMNS):
+            cell = row[c].strip() if c < len(row) else ""
+            try:
+                v = float(cell)
+            except ValueError:
+                raise InputError(f"{p}: line {lineno}: {name} = {cell!r} is not a number") from None
+            if not math.isfinite(v) or v < 0.0:
+                raise InputError(f"{p}: line {lineno}: {name} = {cell!r} must be finite and >= 0")
+            vals.append(v)
+        data.append(vals)
+    arr = np.array(data, dtype=np.float64).reshape(-1, 2)
+    d, F = arr[:, 0] * 1e-3, arr[:, 1] * 1e3
+    if d.size and (d[0] > 0.0 and F[0] > 0.0):
+        d, F = np.concatenate([[0.0], d]), np.concatenate([[0.0], F])
+    if d.size < 3:
+        raise InputError(f"{p}: give at least two points of the curve besides (0, 0)")
+    bad = np.flatnonzero((np.diff(d) <= 0.0) | (np.diff(F) <= 0.0))
+    if bad.size:
+        k = int(bad[0]) + 1
+        raise InputError(f"{p}: the point {d[k] * 1e3:g} mm / {F[k] / 1e3:g} kN does not increase on the one "
+                         f"before it ({d[k - 1] * 1e3:g} mm / {F[k - 1] / 1e3:g} kN): give the loading branch, "
+                         "deflection and force strictly increasing from (0, 0)")
+    if F[-1] < F2_N:
+        raise InputError(f"{p}: the curve ends at {F[-1] / 1e3:g} kN; it must reach {F2_N / 1e3:g} kN (the DBS 918 235 "
+                         f"secant between {F1_N / 1e3:g} and {F2_N / 1e3:g} kN)")
+    for what, v in (("length_m", length_m), ("width_m", width_m), ("thickness_m", thickness_m)):
+        if not (math.isfinite(v) and 0.0 < v < 1.0):
+            raise InputError(f"rail pad curve {p}: {what} = {v!r} must lie in 0..1 m")
+    secant = (F2_N - F1_N) / float(np.interp(F2_N, F, d) - np.interp(F1_N, F, d))
+    return RailPad(p.stem, float(length_m), float(width_m), float(thickness_m), d, F, secant, math.nan,
+                   f"measured: {p.name} (footprint {length_m * 1e3:g} x {width_m * 1e3:g} mm)")
+
+
 def rail_pad(name: str) -> RailPad:
     """The rail pad ``name`` (``Zw687``, ``Zw700``, ``Zw1000``; spaces and case are ignored)."""
     key = name.replace(" ", "").replace("_", "")
@@ -144,7 +217,7 @@ def rail_pad(name: str) -> RailPad:
         raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(PAD_NAMES)}")
     secant, n, t = _PADS[match[0]]
     d, F = _power_law_table(secant, n)
-    return RailPad(match[0], 0.180, 0.150, t, d, F, secant, n, _SOURCE)
+    return RailPad(match[0], PAD_LENGTH_M, PAD_WIDTH_M, t, d, F, secant, n, _SOURCE)
 
 
 @lru_cache(maxsize=1)

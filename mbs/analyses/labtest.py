@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from cadfem.data.rail_pads import PAD_NAMES, rail_pad
+from cadfem.data.rail_pads import PAD_NAMES, RailPad, pad_from_csv, rail_pad
 from cadfem.errors import InputError
 from mbs.analyses.options import (
     PAD_FACTOR_RANGE,
@@ -135,12 +135,18 @@ class LabTestInput:
     fastening_overrides: tuple[tuple[str, Any], ...] = ()
 
 
-def _pad_name(name: str) -> str:
+def resolve_pad(name: str) -> RailPad:
+    """The rail pad ``name``: a built-in (zw687, zw700, zw1000; spaces, underscores and case are
+    ignored) or a measured curve ``FILE.csv`` (cadfem.data.rail_pads.pad_from_csv: columns
+    deflection_mm, force_kN; a relative path from the working folder)."""
+    if str(name).lower().endswith(".csv"):
+        return pad_from_csv(Path(name))
     key = name.replace(" ", "").replace("_", "").lower()
     for p in PAD_NAMES:
         if p.lower() == key:
-            return p
-    raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(p.lower() for p in PAD_NAMES)}")
+            return rail_pad(p)
+    raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(p.lower() for p in PAD_NAMES)}, "
+                     "or a measured curve FILE.csv (columns deflection_mm, force_kN)")
 
 
 def fastening_setup(clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
@@ -155,7 +161,7 @@ def fastening_setup(clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | 
     name = clamp.lower().replace(" ", "")
     if name not in rec.clamp_names:
         raise InputError(f"unknown clamp {clamp!r}; valid clamps: {', '.join(rec.clamp_names)}")
-    rp = rail_pad(_pad_name(pad))
+    rp = resolve_pad(pad)
     lo, hi = PAD_FACTOR_RANGE
     if not (math.isfinite(pad_factor) and lo <= pad_factor <= hi):
         raise InputError(f"pad-factor = {pad_factor!r} is outside its range {lo:g}..{hi:g}")
@@ -449,6 +455,7 @@ def run_labtest(inp: LabTestInput, *, recipe: FasteningRecipe | None = None, res
             "clamp_vertical_rate_kN_mm": c.vertical_N_per_m / 1e6,
             "guide_plate_kN_mm": setup.guide_plate_N_per_m / 1e6 if setup.lateral_lumped_N_per_m is None else None,
             "pad_secant_kN_mm": setup.pad_secant_N_per_m() / 1e6, "pad_factor": setup.pad_factor,
+            "pad_source": setup.pad.source,
             "middle_bend_stop": bool(setup.recipe.data["clamps"].get("middle_bend_stop", False)),
             "middle_bend_stop_clearance_mm": float(setup.recipe.data["clamps"][c.name].get("stop_clearance_m", 0.0)) * 1e3
             if c.name in setup.recipe.clamp_names else None,
@@ -475,7 +482,7 @@ def input_from_options(params: Mapping[str, str]) -> LabTestInput:
     """A :class:`LabTestInput` from the CLI option values (strings, keys without dashes)."""
     check_case_keys("labtest", params, SWEEP_KEYS, ("category", "clamp", "pad"),
                     f"valid categories: {', '.join(CATEGORIES)}; clamps: skl14, skl21, skl28; "
-                    f"pads: {', '.join(p.lower() for p in PAD_NAMES)}", prefixes=("fastening",))
+                    f"pads: {', '.join(p.lower() for p in PAD_NAMES)} or FILE.csv", prefixes=("fastening",))
     fo = fastening_options(params)
     col = params.get("load-column", "low")
     if col not in LOAD_COLUMNS:

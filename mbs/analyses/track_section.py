@@ -161,6 +161,7 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
                       "lateral_stiffness_kN_mm": None if lateral_stiffness_N_per_m is None
                       else lateral_stiffness_N_per_m / 1e6,
                       "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3,
+                      "pad_source": setup.pad.source,
                       "recipe_overrides": dict(setup.recipe.overrides)},
         "body_file": str(body),
         "newton_iterations": sol.iterations,

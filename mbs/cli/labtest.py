@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from cadfem.cli.common import StageReport, add_out_arg, print_table
+from cadfem.cli.common import StageReport, add_out_arg, file_tag, print_table
 from mbs.cli.recipe_args import add_set_arg
 
 NAME = "labtest"
@@ -26,7 +26,8 @@ HELP = "virtual fastening system test (EN 13481-2 categories A-E): writes labtes
 def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--category", required=True, metavar="CAT", help="EN 13481-2 category: A, B, C, D, E")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
-    parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000")
+    parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000, or a measured "
+                        "curve FILE.csv (columns deflection_mm, force_kN; docs/fastening.md)")
     parser.add_argument("--lateral-stiffness-kN-mm", dest="lateral", default=None, metavar="K",
                         help="lumped lateral fastening stiffness [kN/mm] (the study's simplified model, "
                              "20-80 kN/mm) instead of guide plates + pad shear + clamps")
@@ -63,7 +64,7 @@ def write_result(summary: dict, out: Path) -> Path:
     from cadfem.atomic import write_json
 
     out.mkdir(parents=True, exist_ok=True)
-    name = f"labtest-{summary['category']}-{summary['clamp']}-{summary['pad'].lower()}.json"
+    name = f"labtest-{summary['category']}-{summary['clamp']}-{file_tag(summary['pad'])}.json"
     return write_json(out / name, summary)
 
 

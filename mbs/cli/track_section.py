@@ -17,7 +17,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from cadfem.cli.common import print_table
+from cadfem.cli.common import file_tag, print_table
 from mbs.cli.recipe_args import add_set_arg
 
 NAME = "track-section"
@@ -44,7 +44,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                              "track_sleepers.toml [sleeper] rail_cant_1_in (40, as on B 70 seats), the long rail "
                              "sections 0 (the study's 5.7 states none)")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
-    parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000")
+    parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000, or a measured "
+                        "curve FILE.csv (columns deflection_mm, force_kN; docs/fastening.md)")
     parser.add_argument("--lateral-stiffness-kN-mm", dest="lateral", default=None, metavar="K",
                         help="lumped lateral fastening stiffness [kN/mm] instead of guide plates + pad shear + clamps")
     parser.add_argument("--preload-kN", dest="preload", default=None, metavar="P",
@@ -92,7 +93,7 @@ def handler(args: argparse.Namespace) -> int:
             ("rail cant", f"1:{s['rail_cant_1_in']:g}" if s["rail_cant_1_in"] else "upright")]
     if "lab_vs_track" in s:
         rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
-    return _report(args.out, f"track-section-{s['scenario']}-{s['clamp']}-{s['pad'].lower()}.json", s, rows,
+    return _report(args.out, f"track-section-{s['scenario']}-{s['clamp']}-{file_tag(s['pad'])}.json", s, rows,
                    f"track-section {s['scenario']} {s['clamp']} {s['pad']}")
 
 
@@ -123,5 +124,5 @@ def _prudhomme(args: argparse.Namespace, kw: dict, sleeper_overrides: dict) -> i
                                                               else "upright"))]
     if "gauge_widening_max_mm" in s:
         rows.append(("gauge widening, max [mm]", f"{s['gauge_widening_max_mm']:.3f}"))
-    return _report(args.out, f"track-section-prudhomme-{s['clamp']}-{s['pad'].lower()}.json", s, rows,
+    return _report(args.out, f"track-section-prudhomme-{s['clamp']}-{file_tag(s['pad'])}.json", s, rows,
                    f"track-section prudhomme {s['clamp']} {s['pad']}")
