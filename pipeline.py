@@ -25,6 +25,7 @@ STAGE_MODULES: tuple[str, ...] = (
     "cadfem.cli.modal",
     "cadfem.cli.validate",
     "cadfem.cli.guide_plate",
+    "cadfem.cli.pad",
     "cadfem.cli.preload",
     "cadfem.cli.clamp_stiffness",
     "mbs.cli.conicity",

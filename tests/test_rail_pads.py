@@ -156,3 +156,33 @@ def test_bad_measured_curve_names_the_row(tmp_path, rows, header, words) -> None
         assert w in str(exc.value)
     with pytest.raises(InputError, match="does not exist"):
         pad_from_csv(tmp_path / "none.csv")
+
+
+def test_pad_cli_linear_curve_closed_forms(tmp_path) -> None:
+    """``pipeline.py pad`` on a measured linear curve F = k d: secant k, k_theta = k b^2 / 12, the
+    moment linear up to one edge's lift-off at theta = 2 d(P) / b, then rising towards P b / 2."""
+    import json
+
+    import pipeline
+
+    k = 100e6
+    d_mm = np.linspace(0.0, 1.0, 11)
+    p = tmp_path / "linear.csv"
+    _write_curve(p, d_mm, k * d_mm * 1e-3 / 1e3)
+    assert pipeline.main(["pad", "--pad", str(p), "--preload-kN", "20", "--out", str(tmp_path)]) == 0
+    r = json.loads((tmp_path / "linear.pad.json").read_text())
+    b, P = 0.150, 20e3
+    assert r["secant_18_68kN_N_per_m"] == pytest.approx(k, rel=1e-9)
+    assert r["table1_secant_N_per_m"] is None and r["source"].startswith("measured")
+    k_theta = k * b**2 / 12.0
+    assert r["rotational_stiffness_N_m_per_rad"] == pytest.approx(k_theta, rel=1e-6)
+    curve = r["rotation_curve"]
+    lift = 2.0 * (P / k) / b
+    for pt in curve:
+        t, M = pt["rotation_rad"], pt["moment_N_m"]
+        if t <= lift * (1 + 1e-9):
+            assert M == pytest.approx(k_theta * t, rel=1e-4, abs=1e-6)
+        else:
+            assert k_theta * lift < M < P * b / 2.0
+    assert curve[-1]["rotation_rad"] > lift and r["moment_bound_N_m"] == pytest.approx(P * b / 2.0)
+    assert pipeline.main(["pad", "--pad", "zw700", "--preload-kN", "500", "--out", str(tmp_path)]) == 2

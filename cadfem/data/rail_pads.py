@@ -220,6 +220,20 @@ def rail_pad(name: str) -> RailPad:
     return RailPad(match[0], PAD_LENGTH_M, PAD_WIDTH_M, t, d, F, secant, n, _SOURCE)
 
 
+def pad_by_name(name: str) -> RailPad:
+    """The rail pad ``name``: a built-in (zw687, zw700, zw1000; spaces, underscores and case are
+    ignored) or a measured curve ``FILE.csv`` (:func:`pad_from_csv`; a relative path from the
+    working folder)."""
+    if str(name).lower().endswith(".csv"):
+        return pad_from_csv(Path(name))
+    key = str(name).replace(" ", "").replace("_", "").lower()
+    for p in PAD_NAMES:
+        if p.lower() == key:
+            return rail_pad(p)
+    raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(p.lower() for p in PAD_NAMES)}, "
+                     "or a measured curve FILE.csv (columns deflection_mm, force_kN)")
+
+
 @lru_cache(maxsize=1)
 def _width_rule() -> tuple[np.ndarray, np.ndarray]:
     x, w = np.polynomial.legendre.leggauss(N_GAUSS_WIDTH)

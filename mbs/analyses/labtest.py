@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from cadfem.data.rail_pads import PAD_NAMES, RailPad, pad_from_csv, rail_pad
+from cadfem.data.rail_pads import PAD_NAMES, pad_by_name
 from cadfem.errors import InputError
 from mbs.analyses.options import (
     PAD_FACTOR_RANGE,
@@ -135,20 +135,6 @@ class LabTestInput:
     fastening_overrides: tuple[tuple[str, Any], ...] = ()
 
 
-def resolve_pad(name: str) -> RailPad:
-    """The rail pad ``name``: a built-in (zw687, zw700, zw1000; spaces, underscores and case are
-    ignored) or a measured curve ``FILE.csv`` (cadfem.data.rail_pads.pad_from_csv: columns
-    deflection_mm, force_kN; a relative path from the working folder)."""
-    if str(name).lower().endswith(".csv"):
-        return pad_from_csv(Path(name))
-    key = name.replace(" ", "").replace("_", "").lower()
-    for p in PAD_NAMES:
-        if p.lower() == key:
-            return rail_pad(p)
-    raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(p.lower() for p in PAD_NAMES)}, "
-                     "or a measured curve FILE.csv (columns deflection_mm, force_kN)")
-
-
 def fastening_setup(clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
                     preload_N: float | None = None, pad_factor: float = 1.0, recipe: FasteningRecipe | None = None,
                     results_dir: Path | None = None, cache_dir: Path | None = None) -> FasteningSetup:
@@ -161,7 +147,7 @@ def fastening_setup(clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | 
     name = clamp.lower().replace(" ", "")
     if name not in rec.clamp_names:
         raise InputError(f"unknown clamp {clamp!r}; valid clamps: {', '.join(rec.clamp_names)}")
-    rp = resolve_pad(pad)
+    rp = pad_by_name(pad)
     lo, hi = PAD_FACTOR_RANGE
     if not (math.isfinite(pad_factor) and lo <= pad_factor <= hi):
         raise InputError(f"pad-factor = {pad_factor!r} is outside its range {lo:g}..{hi:g}")
