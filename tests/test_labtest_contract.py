@@ -219,3 +219,12 @@ def test_measured_pad_curve_runs_the_lab_test(fake_lab_body, monkeypatch, tmp_pa
     assert data["fastening"]["pad_secant_kN_mm"] == pytest.approx(69.0, rel=1e-9)
     with pytest.raises(InputError, match="FILE.csv"):
         labtest.sweep_case({"category": "C", "clamp": "skl21", "pad": "zw701"})
+    # the long rail's lab comparison runs the lab test on the pad as the track was given it
+    from mbs.analyses.track_section import compare_with_lab
+
+    track = {"scenario": "typical-C", "clamp": "skl21", "pad": "My Pad", "pad_option": str(p),
+             "rail_head_lateral_mm": 0.8}
+    lab = compare_with_lab(track, lateral_stiffness_N_per_m=70e6)
+    assert lab["lab_mm"] == pytest.approx(labtest.sweep_case({"category": "C", "clamp": "skl21", "pad": "zw700",
+                                                              "lateral-stiffness-kN-mm": "70"})["rail_head_lateral_mm"],
+                                          rel=1e-9)

@@ -150,7 +150,8 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
                        load_ref=(0.0, 0.0, 0.0), seat_index=wheels[0] - 1)
     c = TRACK_CONTACT_FORCES[scenario]
     return {
-        "scenario": scenario, "clamp": setup.clamp.name, "pad": setup.pad.name, "rail_cant_1_in": float(cant_1_in),
+        "scenario": scenario, "clamp": setup.clamp.name, "pad": setup.pad.name, "pad_option": str(pad),
+        "rail_cant_1_in": float(cant_1_in),
         "rail_head_lateral_mm": float(line.max() * 1e3),
         "rail_head_lateral_at_m": float(x[k]),
         "displacement_line": {"x_m": x.tolist(), "rail_head_lateral_mm": (line * 1e3).tolist()},
@@ -176,7 +177,9 @@ def lab_category(scenario: str) -> str:
 def compare_with_lab(track: dict[str, Any], **options: Any) -> dict[str, float]:
     """The lab test of a solved track section's category, clamp and pad (the same fastening
     ``options`` as :func:`run_track_section`) beside it: rail head lateral displacements [mm]."""
-    lab_opts = {"category": lab_category(track["scenario"]), "clamp": track["clamp"], "pad": track["pad"].lower()}
+    # the pad as given to the track (a built-in's name or a measured curve's file)
+    lab_opts = {"category": lab_category(track["scenario"]), "clamp": track["clamp"],
+                "pad": str(track.get("pad_option", track["pad"].lower()))}
     if options.get("lateral_stiffness_N_per_m") is not None:
         lab_opts["lateral-stiffness-kN-mm"] = f"{options['lateral_stiffness_N_per_m'] / 1e6:g}"
     if options.get("preload_N") is not None:
