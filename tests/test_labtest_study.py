@@ -42,24 +42,21 @@ def case(fake_lab_body, monkeypatch):  # noqa: F811
 LUMPED = {"lateral_stiffness_kN_mm": "70"}
 
 
-def test_table15_foot_displacements(case):
+def test_table15_foot_displacements(case):  # the fixture stands in the coarse body
     """Every given cell of Table 15 within the issue's 0.15 mm (every clamp: the lumped lateral
     model needs the preload results only); the table of ``pipeline.py run`` (mbs.analyses.lab_tables)
     holds every cell, the study's beside."""
     from mbs.analyses.lab_tables import deviation_summary, table14_15
 
-    worst = 0.0
-    for (cat, clamp), cells in TABLE15_FOOT_MM.items():
-        for pad, ref in zip(PADS, cells):
-            if ref is not None:
-                got = case(category=cat, clamp=clamp, pad=pad.lower(), **LUMPED)["rail_foot_lateral_mm"]
-                worst = max(worst, abs(got - ref))
-    assert worst <= 0.15
     rows = table14_15()
     assert len(rows) == 27
+    given = [r for r in rows if r["foot_study_mm"] is not None]
+    assert len(given) == sum(v is not None for c in TABLE15_FOOT_MM.values() for v in c)
+    worst = max(abs(r["foot_mm"] - r["foot_study_mm"]) for r in given)
+    assert worst <= 0.15
     foot = deviation_summary(rows, "foot", 0.15)
-    assert foot["cells"] == foot["within"] == sum(v is not None for c in TABLE15_FOOT_MM.values() for v in c)
-    assert foot["largest_mm"] == pytest.approx(worst, abs=1e-12)
+    assert foot["cells"] == foot["within"] == len(given)
+    assert foot["largest_mm"] == worst
     head = deviation_summary(rows, "head", 0.3)
     assert head["cells"] == 21 and head["largest_at"] is not None
 

@@ -87,10 +87,11 @@ def handler(args: argparse.Namespace) -> int:
 def run_default(out: Path) -> StageReport:
     """The three built-in pads at the study's Skl 14 rail-seat force, beside Table 1."""
     from cadfem.atomic import write_json
+    from cadfem.data.rail_pads import PAD_NAMES
 
     out.mkdir(parents=True, exist_ok=True)
     paths, rows = [], []
-    for name in ("zw687", "zw700", "zw1000"):
+    for name in PAD_NAMES:
         r = pad_report(name)
         paths.append(write_json(out / f"{file_tag(r['pad'])}.pad.json", r))
         value = (f"{r['secant_18_68kN_N_per_m'] / 1e6:.1f} (study {r['table1_secant_N_per_m'] / 1e6:g}) / "

@@ -9,14 +9,21 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from cadfem.errors import InputError
-from mbs.track.recipe import FasteningRecipe, load_fastening_recipe, parse_value
+from mbs.track.recipe import (
+    DEFAULT_RECIPE,
+    REPO_ROOT,
+    FasteningRecipe,
+    load_fastening_recipe,
+    parse_value,
+)
+from mbs.track.sleeper_recipe import SLEEPER_RECIPE
 
 #: accepted range of the factor on the pad's vertical stiffness
 PAD_FACTOR_RANGE = (0.05, 20.0)
 #: option prefixes that set a recipe value by its dotted key (``fastening.guide_plate.gap_m=0.0003``):
 #: prefix -> the recipe (its values in SI, as the key names say)
-RECIPE_PREFIXES = {"fastening": "mbs/track/recipes/fastening.toml",
-                   "sleepers": "mbs/track/recipes/track_sleepers.toml"}
+RECIPE_PREFIXES = {"fastening": str(DEFAULT_RECIPE.relative_to(REPO_ROOT)),
+                   "sleepers": str(SLEEPER_RECIPE.relative_to(REPO_ROOT))}
 
 
 def number_option(params: Mapping[str, str], key: str, lo: float, hi: float) -> float | None:

@@ -38,6 +38,7 @@ from mbs.analyses.options import (
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
 from mbs.track.recipe import RECIPES_DIR, FasteningRecipe
+from mbs.track.sleeper_recipe import CANT_RANGE
 from mbs.track.sleepers import cant_angle, cant_axes, rail_placement
 
 SCENARIOS = tuple(TRACK_CONTACT_FORCES)
@@ -206,7 +207,7 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     track-section` option names without dashes -> values as typed; returns SWEEP_OUTPUTS."""
     check_case_keys("track-section", params, SWEEP_KEYS, ("scenario", "clamp", "pad"),
                     f"scenarios: {', '.join(SCENARIOS)}", prefixes=("fastening",))
-    cant = number_option(params, "rail-cant", 0.0, 1000.0)
+    cant = number_option(params, "rail-cant", 0.0, CANT_RANGE[1])
     out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
                             **fastening_options(params), cant_1_in=0.0 if cant is None else cant,
                             recipe=fastening_recipe(params))

@@ -40,6 +40,7 @@ from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.recipe import FasteningRecipe
 from mbs.track.sleeper_recipe import (
+    CANT_RANGE,
     MAX_LOAD_FACTOR,
     SLEEPER_MODELS,
     SLEEPER_RECIPE,
@@ -205,7 +206,7 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     (``gauge_widening_max_mm`` only with flexible sleepers: both rails)."""
     check_case_keys("track-sleepers", params, SWEEP_KEYS, ("clamp", "pad"), prefixes=("fastening", "sleepers"))
     ks = number_option(params, "sleeper-lateral-kN-mm", 1.0, 1000.0)
-    cant = number_option(params, "rail-cant", 0.0, 1000.0)
+    cant = number_option(params, "rail-cant", 0.0, CANT_RANGE[1])
     out = run_track_sleepers(str(params["clamp"]), str(params["pad"]), sleepers=params.get("sleepers"),
                              sleeper_lateral_N_per_m=None if ks is None else ks * 1e6, cant_1_in=cant,
                              fastening_recipe=fastening_recipe(params),

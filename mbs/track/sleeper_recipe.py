@@ -44,6 +44,8 @@ BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
     ("prudhomme", "wheelbase_m"): (0.5, 20.0),
 }
 INTEGER_KEYS = frozenset({("ballast", "iterations")})
+#: the rail inclinations 1:N accepted (besides 0, upright)
+CANT_RANGE = (5.0, 1000.0)
 #: a loaded sleeper's lateral resistance may be at most this multiple of the unloaded one
 MAX_LOAD_FACTOR = 10.0
 
@@ -58,8 +60,9 @@ def validate_sleeper_recipe(data: Mapping[str, Any], where: str) -> None:
     if model not in SLEEPER_MODELS:
         raise InputError(f"{where}: [sleeper] model = {model!r}; valid: {', '.join(SLEEPER_MODELS)}")
     cant = sl.get("rail_cant_1_in", 0.0)
-    if isinstance(cant, bool) or not isinstance(cant, (int, float)) or not (cant == 0 or 5 <= cant <= 1000):
-        raise InputError(f"{where}: [sleeper] rail_cant_1_in = {cant!r}: give 0 (upright) or N in 5..1000 (1:N)")
+    lo, hi = CANT_RANGE
+    if isinstance(cant, bool) or not isinstance(cant, (int, float)) or not (cant == 0 or lo <= cant <= hi):
+        raise InputError(f"{where}: [sleeper] rail_cant_1_in = {cant!r}: give 0 (upright) or N in {lo:g}..{hi:g} (1:N)")
     inertia = sl.get("inertia_kg_m2")
     if (not isinstance(inertia, list) or len(inertia) != 3
             or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0

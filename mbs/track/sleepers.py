@@ -34,7 +34,7 @@ import numpy as np
 
 from cadfem.errors import InputError
 from cadfem.flexbody.io import interface_points
-from mbs.track.sleeper_recipe import SLEEPER_MODELS
+from mbs.track.sleeper_recipe import CANT_RANGE, SLEEPER_MODELS
 
 #: the sleeper body's interfaces under the left / right rail (meshes/sleeper_B70.toml frame)
 SEAT_LEFT, SEAT_RIGHT = "rail_seat_1", "rail_seat_2"
@@ -56,9 +56,10 @@ def uniform_bed(k_vertical: float, k_horizontal: float, length_y: float, width_x
 
 
 def cant_angle(n_cant: float) -> float:
-    """The rail inclination 1:N as an angle [rad] (0: upright); N must be 0 or 5..1000."""
-    if not (n_cant == 0.0 or 5.0 <= n_cant <= 1000.0):
-        raise InputError(f"rail cant 1:{n_cant:g}: give 0 (upright) or N in 5..1000 (1:N; B 70 seats: 40)")
+    """The rail inclination 1:N as an angle [rad] (0: upright); N must be 0 or in CANT_RANGE."""
+    lo, hi = CANT_RANGE
+    if not (n_cant == 0.0 or lo <= n_cant <= hi):
+        raise InputError(f"rail cant 1:{n_cant:g}: give 0 (upright) or N in {lo:g}..{hi:g} (1:N; B 70 seats: 40)")
     return float(np.arctan(1.0 / n_cant)) if n_cant else 0.0
 
 
