@@ -320,3 +320,15 @@ def test_friction_slip_needs_no_commit_within_a_half_cycle(fake_lab_body, monkey
     # commit different slips on the way: its force differs by that share of k slip (here ~2e-6 of mu N)
     assert inc["element_forces"]["pad_shear_N"]["y"] == pytest.approx(ramp["element_forces"]["pad_shear_N"]["y"],
                                                                       rel=10 * REGULARIZATION)
+
+
+def test_relative_body_file_is_read_from_the_working_directory(coarse_lab_body, monkeypatch):  # noqa: F811
+    """A relative ``body_file`` means the caller's working directory (it once resolved against the
+    file's own folder, doubling the path): same solution as the absolute path."""
+    setup = linear_setup(300e6, 0.2)
+    load = load_resultant(30e3, math.radians(20.0), 0.015, setup.recipe)
+    ref = summarize(solve_rail_on_seats(coarse_lab_body, [SEAT_INTERFACE], setup, [load]), setup)
+    monkeypatch.chdir(coarse_lab_body.parent.parent)
+    rel = coarse_lab_body.relative_to(coarse_lab_body.parent.parent)
+    out = summarize(solve_rail_on_seats(rel, [SEAT_INTERFACE], setup, [load]), setup)
+    assert out["rail_head_lateral_mm"] == ref["rail_head_lateral_mm"]

@@ -296,7 +296,8 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
             data["ground"]["markers"].update(tbl.get("markers", {}))
         else:
             data.setdefault(key, {}).update(tbl)
-    scn = scenario_from_dict(data, Path(body_file).parent, "rail_on_seats")
+    # relative body files (this one and those of ``extra``) are the caller's: from the working directory
+    scn = scenario_from_dict(data, Path.cwd(), "rail_on_seats")
     base = scn.system
     spec = SeatElementSpec()
     parts = []
