@@ -1,0 +1,152 @@
+"""Long rail as a chain of short rail bodies joined at rigid sections, against the one long body.
+
+A kilometre of track cannot be one reduced body (the 12.6 m body already needs 9-11 GB to reduce,
+docs/benchmarks.md). The obvious alternative is a chain of short "cell" bodies of p rail seats
+each (the long recipe cut to 0.6 p m, plus rbe2 interfaces on both end sections), joined end to
+end by stiff 6-DOF bushings. This script measures what the rigid joint sections do to the long
+rail section's answer (typical-C, Skl 21 / Zw 700 by default):
+
+    python bench/rail_segments.py [--seats 21] [--per-cell 1,3] [--join-stiffness 3e10,1e10]
+                                  [--scenario typical-C] [--clamp skl21] [--pad zw700] [--components DIR]
+
+Prints the gauge-point lateral displacement above every seat for the one long body and each
+chain, the deviations, coordinates, wall time and peak memory. The bodies go to the body cache
+(the 12.6 m one takes about 4 min and 9-11 GB once; ``--seats 7`` uses a 4.2 m rail instead).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+# the repository root first: bench/mbs.py would shadow the mbs package
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+SEAT_SPACING_M = 0.6
+#: the end sections of a cell, appended to the long recipe (rbe2: each section stays plane and rigid)
+END_POINTS = """
+[interfaces.points.end_a]
+description = "cell end section x = 0 (rbe2, joined to the previous cell)"
+coupling = "rbe2"
+x_m = "min"
+
+[interfaces.points.end_b]
+description = "cell end section x = L (rbe2, joined to the next cell)"
+coupling = "rbe2"
+x_m = "max"
+"""
+
+
+def cell_body(per_cell: int, cache: Path | None) -> Path:
+    """The reduced cell of ``per_cell`` seats: rail_long.toml cut to 0.6 per_cell m, its foot strips
+    and head patches, and rbe2 end sections (Guyan, in the body cache)."""
+    from mbs.analyses.labtest import rail_body
+    from mbs.analyses.track_section import LONG_RECIPE
+
+    recipe = Path(tempfile.gettempdir()) / "rail_cell_bench.toml"
+    recipe.write_text(LONG_RECIPE.read_text() + END_POINTS)
+    return rail_body(recipe, cache, extra=("--interfaces", "track_strips,end_a,end_b",
+                                           "--length", f"{SEAT_SPACING_M * per_cell:g}"))
+
+
+def chain_line(cell: Path, n_seats: int, per_cell: int, k_join: float, scenario: str, clamp: str,
+               pad: str) -> tuple[np.ndarray, int]:
+    """(gauge-point lateral displacement above every seat [m], coordinates) of the chained rail."""
+    from mbs.analyses.labtest import fastening_setup
+    from mbs.analyses.track_section import STRIP_POINTS, WHEEL_OFFSET_SEATS, wheel_load
+    from mbs.track.assembly import RailLoad, solve_rail_on_seats
+
+    if n_seats % per_cell:
+        raise SystemExit(f"{n_seats} seats are not a whole number of {per_cell}-seat cells")
+    n_cells = n_seats // per_cell
+    setup = fastening_setup(clamp, pad)
+
+    def body(c: int) -> str:  # the first cell is the solver's body "rail"
+        return "rail" if c == 1 else f"rail_{c}"
+
+    def at(s: int) -> tuple[str, int]:  # seat 1..n -> (its cell's body, the seat's index in the cell)
+        return body((s - 1) // per_cell + 1), (s - 1) % per_cell + 1
+
+    length = SEAT_SPACING_M * per_cell
+    bodies = {body(c): {"type": "flexible_ground", "file": str(cell), "position_m": [length * (c - 1), 0.0, 0.0]}
+              for c in range(1, n_cells + 1)}
+    joins = {f"join_{c}": {"type": "bushing", "a": f"{body(c)}.end_b", "b": f"{body(c + 1)}.end_a",
+                           "stiffness": [k_join] * 6} for c in range(1, n_cells)}
+    seats = range(1, n_seats + 1)
+    strips = [[f"{at(s)[0]}.{p}_{at(s)[1]}" for p in STRIP_POINTS] for s in seats]
+    mid = (n_seats + 1) // 2
+    loads = []
+    for s in (mid - WHEEL_OFFSET_SEATS, mid + WHEEL_OFFSET_SEATS):
+        w = wheel_load(scenario, s)
+        loads.append(RailLoad(f"{at(s)[0]}.head_{at(s)[1]}", w.force_N, w.torque_Nm))
+    sol = solve_rail_on_seats(cell, [f"{at(s)[0]}.seat_{s}" for s in seats], setup, loads, seat_strips=strips,
+                              extra={"bodies": bodies, "forces": joins})
+    rec = setup.recipe
+    gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m"))
+    line = np.array([sol.point_displacement(f"{at(s)[0]}.head_{at(s)[1]}", gauge)[1] for s in seats])
+    return line, sol.system.n_v
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seats", type=int, default=21, help="rail seats (odd, >= 5; 21: the study's 12.6 m)")
+    ap.add_argument("--per-cell", default="1,3", help="seats per cell body, comma-separated")
+    ap.add_argument("--join-stiffness", default="3e10,1e10", help="joint bushing stiffness [N/m, N m/rad]")
+    ap.add_argument("--scenario", default="typical-C")
+    ap.add_argument("--clamp", default="skl21")
+    ap.add_argument("--pad", default="zw700")
+    ap.add_argument("--components", type=Path, default=None, help="folder of frozen component results")
+    args = ap.parse_args()
+    if args.components is not None:
+        os.environ["MBS_COMPONENT_RESULTS"] = str(args.components.resolve())
+    from mbs.analyses.track_section import (
+        N_SEATS,
+        STRIP_BODY_ARGS,
+        long_rail_body,
+        run_track_section,
+    )
+
+    n = args.seats
+    t0 = time.perf_counter()
+    # the study's 21 seats: the track-section body itself (same cache entry), else the recipe cut to n seats
+    cut = () if n == N_SEATS else ("--length", f"{SEAT_SPACING_M * n:g}")
+    mono_file = long_rail_body(extra=(*STRIP_BODY_ARGS, *cut))
+    t_body = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    mono = run_track_section(args.scenario, args.clamp, args.pad, body_file=mono_file)
+    ref = np.array(mono["displacement_line"]["rail_head_lateral_mm"]) * 1e-3
+    print(f"one {SEAT_SPACING_M * n:g} m body: {mono_file.name} (made or read in {t_body:.1f} s), "
+          f"solve {time.perf_counter() - t0:.1f} s")
+    lines = {"one body": ref}
+    print(f"\n{'chain':>22} {'coords':>7} {'wall s':>7} {'peak GB':>8} {'loaded seat mm':>15} "
+          f"{'dev. there %':>13} {'max |dev| mm':>13} {'end seat mm':>12}")
+    print(f"{'one body':>22} {'':>7} {'':>7} {'':>8} {ref.max() * 1e3:15.4f} {'':>13} {'':>13} {ref[0] * 1e3:12.4f}")
+    for p in (int(v) for v in args.per_cell.split(",")):
+        cell = cell_body(p, None)
+        for k in (float(v) for v in args.join_stiffness.split(",")):
+            t0 = time.perf_counter()
+            line, nv = chain_line(cell, n, p, k, args.scenario, args.clamp, args.pad)
+            dt = time.perf_counter() - t0
+            peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024**2
+            i = int(np.argmax(ref))
+            label = f"{p}-seat cells, k {k:.0e}"
+            lines[label] = line
+            print(f"{label:>22} {nv:7d} {dt:7.1f} {peak:8.2f} {line[i] * 1e3:15.4f} "
+                  f"{(line[i] / ref[i] - 1) * 100:13.1f} {np.abs(line - ref).max() * 1e3:13.4f} {line[0] * 1e3:12.4f}",
+                  flush=True)
+    print("\ngauge-point lateral displacement above every seat [mm]")
+    print(f"{'seat':>4} " + " ".join(f"{k:>22}" for k in lines))
+    for s in range(n):
+        print(f"{s + 1:4d} " + " ".join(f"{v[s] * 1e3:22.4f}" for v in lines.values()))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
