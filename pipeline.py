@@ -18,6 +18,7 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 # Order matters for `run`: stages are chained in this order.
 STAGE_MODULES: tuple[str, ...] = (
@@ -63,6 +64,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     parser = build_parser()
     args = parser.parse_args(argv)
+    out = getattr(args, "out", None)
+    if isinstance(out, Path) and out.exists() and not out.is_dir():
+        # before any work: the outputs could not be written there
+        print(f"error: --out {out} is a file, not a folder", file=sys.stderr)
+        return 2
     try:
         return int(args.handler(args) or 0)
     except CadfemError as exc:

@@ -100,6 +100,16 @@ def test_bad_names_list_valid_ones(tmp_path: Path, capsys: pytest.CaptureFixture
     assert message in capsys.readouterr().err
 
 
+def test_out_that_is_a_file_is_refused_before_any_work(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """``--out`` naming an existing file: a clear error (exit 2), the file untouched, nothing written."""
+    f = tmp_path / "results"
+    f.write_text("keep me")
+    assert run_cli("creep", "--normal-force-kN", "100", "--creepage-x", "0.001", "--creepage-y", "0",
+                   "--spin", "0", "--out", str(f)) == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
+    assert f.read_text() == "keep me" and sorted(p.name for p in tmp_path.iterdir()) == ["results"]
+
+
 @pytest.mark.parametrize(
     "field, value, message",
     [("nu", "0.5", "nu"), ("E_Pa", "0.0", "E_Pa"), ("E_Pa", "-1e9", "E_Pa")],
