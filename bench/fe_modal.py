@@ -24,18 +24,19 @@ import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Self
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from cadfem.fe import linsolve, modal  # noqa: E402
-from cadfem.fe.assembly import assemble  # noqa: E402
-from cadfem.fe.material import IsotropicMaterial  # noqa: E402
-from cadfem.fe.modal import default_shift, solve_modes  # noqa: E402
-from cadfem.fe.modes import classify_modes  # noqa: E402
-from cadfem.mesh.model import HexMesh  # noqa: E402
-from cadfem.mesh.structured import box_mesh  # noqa: E402
+from cadfem.fe import linsolve, modal
+from cadfem.fe.assembly import assemble
+from cadfem.fe.material import IsotropicMaterial
+from cadfem.fe.modal import default_shift, solve_modes
+from cadfem.fe.modes import classify_modes
+from cadfem.mesh.model import HexMesh
+from cadfem.mesh.structured import box_mesh
 
 STEEL = IsotropicMaterial(E=210e9, nu=0.3, rho=7850.0, name="rail steel")
 LENGTH = 1.5
@@ -65,7 +66,7 @@ def _status_kib(key: str) -> int | None:
 class PeakMemory:
     """Peak resident-memory growth [MiB] of the block (see module docstring)."""
 
-    def __enter__(self) -> "PeakMemory":
+    def __enter__(self) -> Self:
         gc.collect()
         self.exact = True
         try:
@@ -90,16 +91,16 @@ class PeakMemory:
         return f"{self.mib:.0f}" if self.exact else f"<={self.mib:.0f}"
 
 
-def _timed(fn: Callable[[], object]) -> tuple[object, float]:
+def _timed(fn: Callable[..., object], *args: object, **kw: object) -> tuple[object, float]:
     t0 = time.perf_counter()
-    out = fn()
+    out = fn(*args, **kw)
     return out, time.perf_counter() - t0
 
 
-def _timed_cpu(fn: Callable[[], object]) -> tuple[object, float, float]:
-    """(result, wall [s], CPU time of the process, all threads [s])."""
+def _timed_cpu(fn: Callable[..., object], *args: object, **kw: object) -> tuple[object, float, float]:
+    """(result of fn(*args, **kw), wall [s], CPU time of the process, all threads [s])."""
     c0 = time.process_time()
-    out, wall = _timed(fn)
+    out, wall = _timed(fn, *args, **kw)
     return out, wall, time.process_time() - c0
 
 
@@ -154,9 +155,9 @@ def bench_backends(args: argparse.Namespace) -> None:
                 print(f"| {name} | {n} | superlu | skipped (n_dof > {args.superlu_max_dof}) | | | | | | |", flush=True)
                 continue
             with PeakMemory() as mem:
-                f, t_fact, c_fact = _timed_cpu(lambda: linsolve.factorize(A, backend=backend))
-                x1, t1 = _timed(lambda: f.solve(b1))
-                _, t20 = _timed(lambda: f.solve(b20))
+                f, t_fact, c_fact = _timed_cpu(linsolve.factorize, A, backend=backend)
+                x1, t1 = _timed(f.solve, b1)
+                _, t20 = _timed(f.solve, b20)
             res = np.linalg.norm(A @ x1 - b1) / np.linalg.norm(b1)
             nnz = f.nnz_factor
             if nnz is None and backend == "cholmod":
@@ -180,17 +181,17 @@ def bench_rail(args: argparse.Namespace) -> None:
     )
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|")
     for size, layer in levels:
-        mesh, t_mesh = _timed(lambda: rail_mesh(size, layer))
-        model, t_asm, cpu_asm = _timed_cpu(lambda: assemble(mesh, STEEL))
+        mesh, t_mesh = _timed(rail_mesh, size, layer)
+        model, t_asm, cpu_asm = _timed_cpu(assemble, mesh, STEEL)
         timing = {"factor": 0.0, "factor_cpu": 0.0, "solves": 0}
         real_factorize = modal.factorize
 
-        def timed_factorize(A, **kw):  # bench instrumentation: time the factorization alone
-            f, t, c = _timed_cpu(lambda: real_factorize(A, **kw))
+        def timed_factorize(A, real_factorize=real_factorize, timing=timing, **kw):  # bench instrumentation: time the factorization alone
+            f, t, c = _timed_cpu(real_factorize, A, **kw)
             timing["factor"], timing["factor_cpu"] = t, c
             real_solve = f._solve
 
-            def counting(b):
+            def counting(b, timing=timing):
                 timing["solves"] += 1 if b.ndim == 1 else b.shape[1]
                 return real_solve(b)
 
@@ -201,7 +202,7 @@ def bench_rail(args: argparse.Namespace) -> None:
         try:
             with PeakMemory() as mem:
                 res, t_modes, cpu = _timed_cpu(
-                    lambda: solve_modes(model.K, model.M, N_MODES, backend=args.backend, ncv=args.ncv)
+                    solve_modes, model.K, model.M, N_MODES, backend=args.backend, ncv=args.ncv
                 )
         finally:
             modal.factorize = real_factorize

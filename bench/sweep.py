@@ -21,10 +21,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from mbs.sweep.cases import case_target  # noqa: E402
-from mbs.sweep.executor import LocalExecutor, available_cores  # noqa: E402
-from mbs.sweep.grammar import case_grid, parse_fixed, parse_params  # noqa: E402
-from mbs.sweep.run import run_sweep  # noqa: E402
+from mbs.sweep.cases import case_target
+from mbs.sweep.executor import LocalExecutor, available_cores
+from mbs.sweep.grammar import case_grid, parse_fixed, parse_params
+from mbs.sweep.run import run_sweep
 
 TRACK_FIXED = "scenario=typical-C,clamp=skl21,pad=zw700"
 LABTEST_FIXED = "category=C,clamp=skl21,pad=zw1000,lateral-stiffness-kN-mm=70"

@@ -173,7 +173,7 @@ def test_friction_block_sticks_below_and_slides_at_mu_n() -> None:
     and the bottom moves only by the elastic stick; once the demand exceeds mu N, every bottom
     node slides on the Coulomb cone and the friction force is mu N exactly (the normal force
     does not change with nu = 0), whatever the further motion."""
-    mesh, bottom, top, model, c, pressed = _pressed_block()
+    _, bottom, top, model, c, pressed = _pressed_block()
     N0 = c.normal_forces(pressed.final.contact_forces[0]).sum()
     assert N0 == pytest.approx(MAT.E * A * 1e-5 / H, rel=1e-6)
     # the shear that the stuck block would need to reach mu N: the block's shear stiffness

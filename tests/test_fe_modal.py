@@ -318,10 +318,10 @@ def test_lumped_masses_positive_and_total(box_free) -> None:
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        (dict(n_modes=0), "positive integer"),
-        (dict(n_modes=10**6), "too large"),
-        (dict(n_modes=3, fixed_dofs=[-1]), "fixed_dofs"),
-        (dict(n_modes=3, backend="nope"), "valid"),
+        ({"n_modes": 0}, "positive integer"),
+        ({"n_modes": 10**6}, "too large"),
+        ({"n_modes": 3, "fixed_dofs": [-1]}, "fixed_dofs"),
+        ({"n_modes": 3, "backend": "nope"}, "valid"),
     ],
 )
 def test_bad_input(kwargs, match, box_free) -> None:

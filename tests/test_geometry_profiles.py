@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
@@ -180,7 +181,7 @@ def test_closed_and_tangent_continuous(name: str) -> None:
 def test_overall_dimensions(name: str) -> None:
     prof = rail_profile(name)
     pts = prof.outline(1e-4)
-    crown = [s for s in prof.segments if isinstance(s, Arc) and s.start[0] < 0 < s.end[0]][0]
+    crown = next(s for s in prof.segments if isinstance(s, Arc) and s.start[0] < 0 < s.end[0])
     assert abs(crown.center[1] - crown.radius) < 1e-15  # top of the head at z = 0 on the axis
     assert abs(pts[:, 1].max() - 0.172) < 1e-15  # height
     assert abs(pts[:, 0].max() - 0.075) < 1e-15 and abs(pts[:, 0].min() + 0.075) < 1e-15  # foot 150
@@ -299,7 +300,7 @@ def test_head_running_surface(name: str) -> None:
     assert isinstance(run[0], Line) and isinstance(run[-1], Line)
     assert all(isinstance(s, Arc) for s in run[1:-1])
     assert len(run) == (7 if name == "60E1" else 9)
-    for a, b in zip(run[:-1], run[1:], strict=True):
+    for a, b in itertools.pairwise(run):
         assert a.end == b.start
     assert all(s.end[0] > s.start[0] for s in run)  # from -y to +y
     # it ends where the R3 fillets begin

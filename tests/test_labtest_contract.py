@@ -7,7 +7,12 @@ import json
 import math
 
 import pytest
-from test_labtest_common import coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
+from test_labtest_common import (  # noqa: F401
+    coarse_lab_body,
+    coarse_strip_body,
+    fake_lab_body,
+    frozen_components,
+)
 
 from cadfem.errors import InputError
 

@@ -7,7 +7,13 @@ import math
 
 import numpy as np
 import pytest
-from test_labtest_common import COARSE, coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
+from test_labtest_common import (  # noqa: F401
+    COARSE,
+    coarse_lab_body,
+    coarse_strip_body,
+    fake_lab_body,
+    frozen_components,
+)
 
 from cadfem.data.rail_pads import RailPad
 from mbs.analyses.labtest import (

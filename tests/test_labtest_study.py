@@ -16,7 +16,12 @@ import itertools
 import math
 
 import pytest
-from test_labtest_common import coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
+from test_labtest_common import (  # noqa: F401
+    coarse_lab_body,
+    coarse_strip_body,
+    fake_lab_body,
+    frozen_components,
+)
 
 from mbs.track.data.study_tables import (
     PADS,

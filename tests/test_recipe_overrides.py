@@ -7,7 +7,12 @@ from __future__ import annotations
 import json
 
 import pytest
-from test_labtest_common import coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
+from test_labtest_common import (  # noqa: F401
+    coarse_lab_body,
+    coarse_strip_body,
+    fake_lab_body,
+    frozen_components,
+)
 
 from cadfem.errors import InputError
 from mbs.track.sleeper_recipe import SLEEPER_RECIPE, load_sleeper_recipe

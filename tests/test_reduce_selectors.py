@@ -84,7 +84,7 @@ def test_reference_mid_is_halfway_between_the_extremes(box) -> None:
     B 70 seat: the seat centre, not the area centroid of a floor that widens to one side)."""
     X = box.nodes
     spec = {"coupling": "rbe3", "z_m": "max", "x_m": [0.2, 0.5], "weights": "area"}
-    heavier_left = lambda sel: np.where(X[sel, 0] < 0.3, 5.0, 1.0)  # noqa: E731  (stands for a widening floor)
+    heavier_left = lambda sel: np.where(X[sel, 0] < 0.3, 5.0, 1.0)
     (cen,) = select_points("p", spec, X, box.node_sets, area_weights=heavier_left)
     (mid,) = select_points("p", {**spec, "reference_m": ["mid", "centroid", "max"]}, X, box.node_sets,
                            area_weights=heavier_left)

@@ -7,7 +7,13 @@ import pytest
 
 from cadfem.errors import InputError
 from mbs.sweep.cases import CASES, case_target, resolve_case
-from mbs.sweep.grammar import case_grid, expand_values, parse_fixed, parse_param, parse_params
+from mbs.sweep.grammar import (
+    case_grid,
+    expand_values,
+    parse_fixed,
+    parse_param,
+    parse_params,
+)
 
 
 def test_list_values_are_kept_verbatim() -> None:

@@ -4,6 +4,7 @@ parallel speed-up, and the sweep.csv / sweep.json / sweep.png outputs."""
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import os
 from pathlib import Path
@@ -116,7 +117,7 @@ def test_two_workers_run_cases_concurrently() -> None:
     assert res.n_failed == 0
     assert len({c.outputs["pid"] for c in res.cases}) == 2
     spans = sorted((c.outputs["start"], c.outputs["end"]) for c in res.cases)
-    assert any(b[0] < a[1] for a, b in zip(spans, spans[1:]))  # a case started before the previous ended
+    assert any(b[0] < a[1] for a, b in itertools.pairwise(spans))  # a case started before the previous ended
 
 
 def test_default_workers_is_min_of_cores_and_cases() -> None:

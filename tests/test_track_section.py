@@ -8,7 +8,12 @@ import math
 
 import numpy as np
 import pytest
-from test_labtest_common import coarse_lab_body, coarse_strip_body, fake_lab_body, frozen_components  # noqa: F401
+from test_labtest_common import (  # noqa: F401
+    coarse_lab_body,
+    coarse_strip_body,
+    fake_lab_body,
+    frozen_components,
+)
 
 from cadfem.errors import InputError
 
@@ -298,9 +303,9 @@ def test_flexible_sleeper_seats_meet_the_rails(short_rbe2_body, short_sleeper_bo
     (internal forces) leave the ballast unloaded."""
     from mbs.analyses.labtest import fastening_setup
     from mbs.analyses.track_section import seat_layout
-    from mbs.track.sleeper_recipe import load_sleeper_recipe
     from mbs.track.assembly import solve_rail_on_seats
     from mbs.track.recipe import load_fastening_recipe
+    from mbs.track.sleeper_recipe import load_sleeper_recipe
     from mbs.track.sleepers import ballast_loads, sleeper_track
 
     setup = fastening_setup("skl21", "zw687", lateral_stiffness_N_per_m=LUMPED,
@@ -352,11 +357,11 @@ def test_track_static_tangent_is_the_finite_difference_one(short_rbe2_body, shor
     and sleepers' K0 and sum G^T K G, mbs.integrate.linear_tangent) equals the finite-difference
     tangent it replaced, for both sleeper models (rigid half-sleepers, flexible B 70 under both rails)."""
     from mbs.analyses.track_section import seat_layout
-    from mbs.track.sleeper_recipe import load_sleeper_recipe
     from mbs.integrate.jacobian import TangentJacobian
     from mbs.integrate.linear_tangent import static_tangent
     from mbs.scenario.build import scenario_from_dict
     from mbs.system.system import System
+    from mbs.track.sleeper_recipe import load_sleeper_recipe
     from mbs.track.sleepers import sleeper_track
 
     x, _ = seat_layout(short_rbe2_body)

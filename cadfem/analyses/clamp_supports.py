@@ -49,7 +49,12 @@ import numpy as np
 from cadfem.components.clamp import ClampModel
 from cadfem.errors import InputError
 from cadfem.fe.constraints import node_dofs
-from cadfem.fe.contact import NodeSprings, ObstacleSupport, PlaneContact, penalty_stiffness
+from cadfem.fe.contact import (
+    NodeSprings,
+    ObstacleSupport,
+    PlaneContact,
+    penalty_stiffness,
+)
 from cadfem.fe.material import IsotropicMaterial
 
 SEATS = ("bonded", "elastic", "rigid")
@@ -245,7 +250,7 @@ def clamp_supports(cm: ClampModel, *, spec: SupportSpec | None = None, deflectio
     seat_k = None
     if spec.seat == "bonded":
         seat_k = seat_of(spec)
-        nodes, weights, masks = [], [], []
+        nodes, weights = [], []
         gap_of = _wire_bottom_gaps(cm)
         for name in ("seat_1", "seat_2"):
             cand = ns[name]

@@ -21,7 +21,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cadfem.analyses.clamp_supports import ClampSupports, SupportSpec, clamp_supports, support_spec
+from cadfem.analyses.clamp_supports import (
+    ClampSupports,
+    SupportSpec,
+    clamp_supports,
+    support_spec,
+)
 from cadfem.components.clamp import ClampModel
 from cadfem.errors import InputError
 from cadfem.fe.material import IsotropicMaterial

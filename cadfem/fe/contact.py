@@ -60,7 +60,6 @@ import numpy as np
 
 from cadfem.errors import InputError
 
-
 #: gap [m] up to which a node counts as touching the obstacle (in contact with zero force)
 TOUCH = 1e-14
 #: relative change of the friction limit's normal forces below which their update converged
@@ -424,7 +423,7 @@ class PlaneContact:
 
     def in_contact(self, X: np.ndarray, u: np.ndarray, lam: float, multipliers: np.ndarray) -> np.ndarray:
         """(k,) bool: nodes carrying a normal force or touching the obstacle (g <= TOUCH)."""
-        m, _, w = self._split(multipliers)
+        m, _, _ = self._split(multipliers)
         g = self.gaps(X, u, lam, multipliers)
         return (m - np.broadcast_to(self.penalty, (self.n_nodes,)) * g > 0.0) | (g <= TOUCH)
 

@@ -24,9 +24,10 @@ Backends (``BACKENDS``, fastest first as measured on hex20 FE matrices, docs/ben
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 from collections.abc import Callable
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import scipy.sparse as sp
@@ -65,7 +66,7 @@ class Factor:
         and PARDISO), ``None`` where the backend does not report it cheaply
     """
 
-    __slots__ = ("_backend", "_shape", "_nnz", "_solve", "_keep")
+    __slots__ = ("_backend", "_keep", "_nnz", "_shape", "_solve")
 
     def __init__(
         self,
@@ -115,7 +116,7 @@ class Factor:
         return f"Factor(backend={self._backend!r}, shape={self._shape}, nnz_factor={self._nnz})"
 
 
-@lru_cache(maxsize=None)
+@cache
 def _is_installed(name: str) -> bool:
     if name == "superlu":
         return True
@@ -214,7 +215,12 @@ def _superlu(A: sp.csr_matrix, symmetric: bool) -> Factor:
 def _cholmod(A: sp.csr_matrix) -> Factor:
     import warnings
 
-    from sksparse.cholmod import CholmodError, CholmodNotPositiveDefiniteError, CholmodWarning, analyze
+    from sksparse.cholmod import (
+        CholmodError,
+        CholmodNotPositiveDefiniteError,
+        CholmodWarning,
+        analyze,
+    )
 
     Ac = A.tocsc()
     Ac.sort_indices()
@@ -339,10 +345,8 @@ def _pardiso_call(solver, phase: int, S: sp.csr_matrix, ia, ja, b: np.ndarray) -
 
 
 def _pardiso_free(solver, S, ia, ja) -> None:
-    try:
+    with contextlib.suppress(Exception):  # releasing memory must never raise
         _pardiso_call(solver, -1, S, ia, ja, np.zeros((S.shape[0], 1)))
-    except Exception:  # noqa: BLE001 - releasing memory must never raise
-        pass
 
 
 class _PardisoHandle:

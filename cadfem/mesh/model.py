@@ -66,7 +66,7 @@ class HexMesh:
     def n_elements(self) -> int:
         return int(self.elements.shape[0])
 
-    def with_node_sets(self, **sets: np.ndarray) -> "HexMesh":
+    def with_node_sets(self, **sets: np.ndarray) -> HexMesh:
         """A copy with extra (or replaced) node sets."""
         merged = dict(self.node_sets)
         merged.update(sets)
