@@ -431,3 +431,22 @@ def test_sweep_case_track_sleepers(fake_long_body, monkeypatch):
     assert out["sleeper_vertical_max_kN"] == pytest.approx(max(ref["line"]["sleeper_vertical_kN"]), rel=1e-12)
     with pytest.raises(InputError, match="sleeper-lateral-kN-mm"):
         track_sleepers.sweep_case({**params, "scenario": "prudhomme"})
+
+
+def test_wider_seat_spacing_moves_the_rail_more(short_track_body, tmp_path):
+    """7 seats at 0.65 m (the body of the derived recipe, made here) against the 7 at 0.6 m: the
+    seats stand at s/2 + k s, the wheels 2.6 m apart above seats 2 and 6, the line is symmetric,
+    and each seat carries more of the wheel load, so the rail head moves more."""
+    from mbs.analyses.track_section import run_track_section
+
+    kw = {"lateral_stiffness_N_per_m": LUMPED}
+    near = run_track_section("typical-C", "skl21", "zw700", body_file=short_track_body, **kw)
+    wide = run_track_section("typical-C", "skl21", "zw700", seats=7, seat_spacing_m=0.65, body_cache=tmp_path, **kw)
+    x = np.array(wide["displacement_line"]["x_m"])
+    assert x == pytest.approx(0.325 + 0.65 * np.arange(7), abs=1e-9)
+    assert (wide["seats"], wide["seat_spacing_m"]) == (7, 0.65) and (near["seats"], near["seat_spacing_m"]) == (7, 0.6)
+    assert wide["loads"]["wheel_x_m"] == pytest.approx([0.975, 3.575], abs=1e-9)
+    line = np.array(wide["displacement_line"]["rail_head_lateral_mm"])
+    assert line == pytest.approx(line[::-1], abs=1e-6)
+    assert wide["rail_head_lateral_mm"] > near["rail_head_lateral_mm"] * 1.01
+    assert wide["loaded_seat"]["rail_foot_lateral_mm"] > near["loaded_seat"]["rail_foot_lateral_mm"]

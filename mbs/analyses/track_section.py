@@ -1,12 +1,15 @@
 """Long rail section (study 5.7, Tables 18-21): a 12.6 m 60E2 rail on 21 rail seats at 0.6 m, the
-fastening model of the lab test at every seat (rigid sleepers), two wheel loads.
+fastening model of the lab test at every seat (rigid sleepers), two wheel loads. Other sections:
+``seats`` (5..61) and ``seat_spacing_m`` (0.4..1.0 m) make the rail body of that layout once
+(:func:`long_rail_body`; memory to make it about 0.9 GB per metre of rail with the foot strips).
 
 Each wheel load is the wheel-rail contact force of the study's vehicle runs (Table 18: typical
 cases of EN 13481-1; Table 20: EN 13481-2 limits for ballasted track): L lateral (outwards, +y),
 V vertical (down), at the contact position (y, z) on the head (y negative = towards the rail
 inside, z down from the top), applied at the head patch above a seat as its force and moment.
 The two wheels stand above seats 9 and 13 (2.4 m apart, symmetric about the middle seat 11;
-the wheelbase is assumed: the nearest multiple of the 0.6 m seat spacing to a 2.5 m bogie).
+the wheelbase is assumed: the nearest even multiple of the seat spacing to a 2.5 m bogie, so the
+two wheels stand symmetric about the middle seat; 2.6 m at 0.65 m).
 
 Output: the gauge-point lateral displacement of the head above every seat (the displacement
 line), its maximum, and the loaded seat's element forces; ``lab_vs_track`` compares with the lab
@@ -15,11 +18,15 @@ test of the same category, clamp and pad (Tables 19 and 21).
 
 from __future__ import annotations
 
+import math
+import re
+import tomllib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from cadfem.atomic import atomic_path
 from cadfem.errors import InputError
 from cadfem.flexbody.io import interface_points
 from mbs.analyses.labtest import (
@@ -35,6 +42,7 @@ from mbs.analyses.options import (
     fastening_recipe,
     number_option,
 )
+from mbs.scenario.body_files import default_cache_dir
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
 from mbs.track.recipe import RECIPES_DIR, FasteningRecipe
@@ -43,9 +51,58 @@ from mbs.track.sleepers import cant_angle, cant_axes, rail_placement
 
 SCENARIOS = tuple(TRACK_CONTACT_FORCES)
 LONG_RECIPE = RECIPES_DIR / "rail_long.toml"
+#: the study's section (rail_long.toml): 21 seats at 0.6 m
 N_SEATS = 21
-#: the wheels stand above the middle seat +- this many seats (1.2 m each side)
+SEAT_SPACING_M = 0.6
+#: accepted numbers of seats and seat spacings [m] of other sections
+SEATS_RANGE = (5, 61)
+SPACING_RANGE_M = (0.4, 1.0)
+#: the assumed bogie wheelbase [m]; the wheels stand above seats (see the module docstring)
+BOGIE_WHEELBASE_M = 2.5
+#: the wheels stand above the middle seat +- this many seats at 0.6 m (1.2 m each side)
 WHEEL_OFFSET_SEATS = 2
+#: rail_long.toml's lines that set the seat layout (each must occur as written: checked)
+_PATTERN = 'pattern = { axis = "x", first_m = 0.3, step_m = 0.6, half_length_m = 0.1 }'
+_N_PATTERNS = 6  # seat, strip_a .. strip_d, head
+
+
+def wheel_offset(spacing_m: float) -> int:
+    """Seats between the middle seat and each wheel: the wheelbase 2 k s nearest to BOGIE_WHEELBASE_M."""
+    return max(1, math.floor(BOGIE_WHEELBASE_M / (2.0 * spacing_m) + 0.5))
+
+
+def spacing_recipe(spacing_m: float, folder: Path | None = None) -> Path:
+    """The rail body recipe of 21 seats at ``spacing_m`` [m]: rail_long.toml itself at 0.6 m, else
+    a copy with the length 21 s, every seat, strip and head patch at s/2 + k s, one element long
+    (half length s / 6) in layers of s / 3 (three elements per bay, as at 0.6 m), written once
+    into ``folder`` (default: the body cache) and checked by reading it back."""
+    lo, hi = SPACING_RANGE_M
+    if not (math.isfinite(spacing_m) and lo <= spacing_m <= hi):
+        raise InputError(f"seat spacing {spacing_m * 1e3:g} mm is outside {lo * 1e3:g}..{hi * 1e3:g} mm")
+    if abs(spacing_m - SEAT_SPACING_M) < 1e-12:
+        return LONG_RECIPE
+    s = spacing_m
+    text = LONG_RECIPE.read_text()
+    fixed = {"length_m = 12.6": f"length_m = {N_SEATS * s!r}", "layer_m = 0.2": f"layer_m = {s / 3.0!r}",
+             _PATTERN: _PATTERN.replace("0.3", repr(s / 2.0)).replace("0.6", repr(s)).replace("0.1", repr(s / 6.0))}
+    for old, new in fixed.items():
+        n = len(re.findall(rf"^{re.escape(old)}$", text, flags=re.MULTILINE))
+        if n != (_N_PATTERNS if old == _PATTERN else 1):
+            raise InputError(f"{LONG_RECIPE}: expected the line {old!r} ({n} found); the seat spacing cannot be set")
+        text = re.sub(rf"^{re.escape(old)}$", lambda _m, new=new: new, text, flags=re.MULTILINE)
+    text = (f"# {LONG_RECIPE.name} with the rail seats {s * 1e3:g} mm apart (written by "
+            "mbs.analyses.track_section.spacing_recipe; the descriptions below are the original's)\n" + text)
+    rec = tomllib.loads(text)
+    pats = [p["pattern"] for p in rec["interfaces"]["points"].values() if "pattern" in p]
+    if not (rec["geometry"]["length_m"] == N_SEATS * s and rec["mesh"]["layer_m"] == s / 3.0 and len(pats) == _N_PATTERNS
+            and all((p["first_m"], p["step_m"], p["half_length_m"]) == (s / 2.0, s, s / 6.0) for p in pats)):
+        raise InputError(f"{LONG_RECIPE}: the seat spacing {s * 1e3:g} mm did not reach every seat pattern")
+    folder = Path(folder) if folder is not None else default_cache_dir()
+    path = folder / f"rail_long_spacing_{s * 1e3:g}mm.toml"
+    if not path.is_file() or path.read_text() != text:
+        with atomic_path(path) as tmp:
+            tmp.write_text(text)
+    return path
 
 
 #: the foot strips of every seat in rail_long.toml's ``track_strips`` set, gauge side first
@@ -54,9 +111,16 @@ STRIP_BODY_ARGS = ("--interfaces", "track_strips")
 TRACK_SUPPORTS = ("rbe2", "strips")
 
 
-def long_rail_body(cache_dir: Path | None = None, extra: tuple[str, ...] = ()) -> Path:
-    """The 12.6 m rail body (made once into the body cache)."""
-    return rail_body(LONG_RECIPE, cache_dir, extra)
+def long_rail_body(cache_dir: Path | None = None, extra: tuple[str, ...] = (), seats: int = N_SEATS,
+                   spacing_m: float = SEAT_SPACING_M) -> Path:
+    """The rail body of ``seats`` seats at ``spacing_m`` [m] (default the study's 12.6 m, 21 at 0.6 m),
+    made once into the body cache; ``extra``: more ``pipeline.py reduce`` arguments."""
+    lo, hi = SEATS_RANGE
+    if not (isinstance(seats, int) and lo <= seats <= hi):
+        raise InputError(f"seats = {seats!r}: give a whole number of rail seats, {lo}..{hi}")
+    recipe = spacing_recipe(spacing_m, cache_dir)
+    cut = () if seats == N_SEATS else ("--length", f"{seats * spacing_m:.10g}")
+    return rail_body(recipe, cache_dir, (*extra, *cut))
 
 
 def track_support(recipe: Any) -> str:
@@ -68,13 +132,16 @@ def track_support(recipe: Any) -> str:
     return v
 
 
-def track_body(setup: Any, body_file: Path | None = None, body_cache: Path | None = None) -> tuple[str, Path]:
+def track_body(setup: Any, body_file: Path | None = None, body_cache: Path | None = None, seats: int = N_SEATS,
+               spacing_m: float = SEAT_SPACING_M) -> tuple[str, Path]:
     """(seat support, rail body file) of a track section: ``[rail_foot] track_support`` of the
-    setup's recipe, and the given body or the 12.6 m body of that support from the body cache."""
+    setup's recipe, and the given body or the body of that support and seat layout (default the
+    12.6 m one) from the body cache."""
     support = track_support(setup.recipe)
     if body_file is not None:
         return support, Path(body_file)
-    return support, long_rail_body(body_cache, extra=STRIP_BODY_ARGS if support == "strips" else ())
+    return support, long_rail_body(body_cache, extra=STRIP_BODY_ARGS if support == "strips" else (), seats=seats,
+                                   spacing_m=spacing_m)
 
 
 def seat_strips(support: str, n: int) -> list[list[str]] | None:
@@ -105,7 +172,11 @@ def seat_layout(body_file: Path) -> tuple[np.ndarray, tuple[int, int]]:
                          f"(seat_i or strip_a_i .. strip_d_i, and head_i), found {n}")
     x = np.array([ref[f"head_{i}"][0] for i in range(1, n + 1)])
     mid = (n + 1) // 2
-    return x, (mid - WHEEL_OFFSET_SEATS, mid + WHEEL_OFFSET_SEATS)
+    k = wheel_offset(float(np.median(np.diff(x))))
+    if mid - k < 1 or mid + k > n:
+        raise InputError(f"{body_file}: {n} rail seats at {np.median(np.diff(x)) * 1e3:.0f} mm cannot carry two wheels "
+                         f"{2 * k} seats apart about the middle seat; give >= {2 * k + 1} seats")
+    return x, (mid - k, mid + k)
 
 
 def wheel_load(scenario: str, seat: int, cant: float = 0.0) -> RailLoad:
@@ -121,8 +192,12 @@ def wheel_load(scenario: str, seat: int, cant: float = 0.0) -> RailLoad:
 def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
                       preload_N: float | None = None, pad_factor: float = 1.0, body_file: Path | None = None,
                       body_cache: Path | None = None, results_dir: Path | None = None,
-                      recipe: FasteningRecipe | None = None, cant_1_in: float = 0.0) -> dict[str, Any]:
+                      recipe: FasteningRecipe | None = None, cant_1_in: float = 0.0, seats: int = N_SEATS,
+                      seat_spacing_m: float = SEAT_SPACING_M) -> dict[str, Any]:
     """Solve the long rail section; returns the JSON-ready summary (mm / kN keys).
+
+    seats, seat_spacing_m : the section's layout (default the study's 21 at 0.6 m; ignored with a
+        given ``body_file``, whose head patches give the layout)
 
     recipe : a FasteningRecipe (default: mbs/track/recipes/fastening.toml); its ``[rail_foot]
         track_support`` picks the seat model, and a given ``body_file`` must hold its interfaces
@@ -134,7 +209,7 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
         raise InputError(f"unknown scenario {scenario!r}; valid scenarios: {', '.join(SCENARIOS)}")
     setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
                             pad_factor=pad_factor, results_dir=results_dir, recipe=recipe)
-    support, body = track_body(setup, body_file, body_cache)
+    support, body = track_body(setup, body_file, body_cache, seats, seat_spacing_m)
     x, wheels = seat_layout(body)
     n = x.size
     seats = [f"seat_{i}" for i in range(1, n + 1)]
@@ -153,6 +228,7 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
     return {
         "scenario": scenario, "clamp": setup.clamp.name, "pad": setup.pad.name, "pad_option": str(pad),
         "rail_cant_1_in": float(cant_1_in),
+        "seats": int(n), "seat_spacing_m": round(float(np.median(np.diff(x))), 9),
         "rail_head_lateral_mm": float(line.max() * 1e3),
         "rail_head_lateral_at_m": float(x[k]),
         "displacement_line": {"x_m": x.tolist(), "rail_head_lateral_mm": (line * 1e3).tolist()},
@@ -197,8 +273,19 @@ def lab_vs_track(scenario: str, clamp: str, pad: str, **options: Any) -> dict[st
     return compare_with_lab(run_track_section(scenario, clamp, pad, **options), **options)
 
 
+def layout_options(params: dict[str, Any]) -> dict[str, Any]:
+    """``seats`` and ``seat_spacing_m`` of :func:`run_track_section` from the CLI / sweep values
+    ``seats`` (a whole number) and ``seat-spacing-mm`` (strings as typed; absent: the study's)."""
+    n = number_option(params, "seats", *SEATS_RANGE)
+    if n is not None and n != int(n):
+        raise InputError(f"seats = {params['seats']!r} must be a whole number of rail seats")
+    sp = number_option(params, "seat-spacing-mm", SPACING_RANGE_M[0] * 1e3, SPACING_RANGE_M[1] * 1e3)
+    return {"seats": N_SEATS if n is None else int(n), "seat_spacing_m": SEAT_SPACING_M if sp is None else sp * 1e-3}
+
+
 # ---------------------------------------------------------------------- sweep contract
-SWEEP_KEYS = ("scenario", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "rail-cant")
+SWEEP_KEYS = ("scenario", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "rail-cant",
+              "seats", "seat-spacing-mm")
 SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_head_lateral_at_m", "rail_foot_lateral_mm", "rail_rotation_deg")
 
 
@@ -210,7 +297,7 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     cant = number_option(params, "rail-cant", 0.0, CANT_RANGE[1])
     out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
                             **fastening_options(params), cant_1_in=0.0 if cant is None else cant,
-                            recipe=fastening_recipe(params))
+                            recipe=fastening_recipe(params), **layout_options(params))
     return {"rail_head_lateral_mm": out["rail_head_lateral_mm"], "rail_head_lateral_at_m": out["rail_head_lateral_at_m"],
             "rail_foot_lateral_mm": out["loaded_seat"]["rail_foot_lateral_mm"],
             "rail_rotation_deg": out["loaded_seat"]["rail_rotation_deg"]}

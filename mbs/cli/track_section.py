@@ -21,7 +21,8 @@ from cadfem.cli.common import file_tag, print_table
 from mbs.cli.recipe_args import add_set_arg
 
 NAME = "track-section"
-HELP = "12.6 m rail on 21 fastenings under two wheel loads (scenarios of Tables 18/20): writes track-section-*.json"
+HELP = ("12.6 m rail on 21 fastenings under two wheel loads (scenarios of Tables 18/20; other layouts with --seats, "
+        "--seat-spacing-mm), or the Prud'homme case on sleepers: writes track-section-*.json")
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -43,6 +44,11 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="the rail's inclination 1:N on its seats (0 = upright); default: prudhomme "
                              "track_sleepers.toml [sleeper] rail_cant_1_in (40, as on B 70 seats), the long rail "
                              "sections 0 (the study's 5.7 states none)")
+    parser.add_argument("--seats", default=None, metavar="N",
+                        help="long rail sections: number of rail seats (5-61; default 21, the study's 12.6 m); "
+                             "another layout makes its rail body once (about 0.9 GB of memory per metre of rail)")
+    parser.add_argument("--seat-spacing-mm", dest="seat_spacing", default=None, metavar="S",
+                        help="long rail sections: rail seat (sleeper) spacing [mm] (400-1000; default 600)")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000, or a measured "
                         "curve FILE.csv (columns deflection_mm, force_kN; docs/fastening.md)")
@@ -66,13 +72,21 @@ def handler(args: argparse.Namespace) -> int:
         recipe_overrides,
         set_options,
     )
-    from mbs.analyses.track_section import compare_with_lab, run_track_section
+    from mbs.analyses.track_section import (
+        compare_with_lab,
+        layout_options,
+        run_track_section,
+    )
 
     opts = {"lateral-stiffness-kN-mm": args.lateral, "preload-kN": args.preload, "pad-factor": args.pad_factor}
     kw = fastening_options({k: str(v) for k, v in opts.items() if v is not None})
     sets = set_options(args.set, ("fastening", "sleepers"))
     kw["recipe"] = fastening_recipe(sets)
     if args.scenario == "prudhomme":
+        for opt, val in (("--seats", args.seats), ("--seat-spacing-mm", args.seat_spacing)):
+            if val is not None:
+                raise InputError(f"{opt} applies to the long rail sections only; the track with sleepers "
+                                 "(prudhomme) has the study's 21 seats at 0.6 m")
         return _prudhomme(args, kw, recipe_overrides(sets, "sleepers"))
     if any(k.startswith("sleepers.") for k in sets):
         raise InputError(f"--set sleepers.* applies to --scenario prudhomme (the track with sleepers) only; "
@@ -82,7 +96,9 @@ def handler(args: argparse.Namespace) -> int:
         if val is not None:
             raise InputError(f"{opt} applies to --scenario prudhomme (the track with sleepers) only; "
                              f"{args.scenario} is the rail on rigid sleepers")
-    s = run_track_section(args.scenario, args.clamp, args.pad, **kw,
+    layout = layout_options({k: v for k, v in (("seats", args.seats), ("seat-spacing-mm", args.seat_spacing))
+                             if v is not None})
+    s = run_track_section(args.scenario, args.clamp, args.pad, **kw, **layout,
                           cant_1_in=0.0 if args.rail_cant is None else args.rail_cant)
     if args.compare_lab:
         s["lab_vs_track"] = compare_with_lab(s, **kw)
@@ -90,10 +106,13 @@ def handler(args: argparse.Namespace) -> int:
             ("rail head lateral, max [mm]", f"{s['rail_head_lateral_mm']:.3f} at x = {s['rail_head_lateral_at_m']:.1f} m"),
             ("loaded seat: foot lateral [mm]", f"{s['loaded_seat']['rail_foot_lateral_mm']:.3f}"),
             ("loaded seat: rail rotation [deg]", f"{s['loaded_seat']['rail_rotation_deg']:.3f}"),
-            ("rail cant", f"1:{s['rail_cant_1_in']:g}" if s["rail_cant_1_in"] else "upright")]
+            ("rail cant", f"1:{s['rail_cant_1_in']:g}" if s["rail_cant_1_in"] else "upright"),
+            ("seats / spacing [mm]", f"{s['seats']} / {s['seat_spacing_m'] * 1e3:.0f}")]
     if "lab_vs_track" in s:
         rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
-    return _report(args.out, f"track-section-{s['scenario']}-{s['clamp']}-{file_tag(s['pad'])}.json", s, rows,
+    # another seat layout than the study's: its own file (seats x spacing)
+    tag = "" if layout == layout_options({}) else f"-{s['seats']}x{s['seat_spacing_m'] * 1e3:g}mm"
+    return _report(args.out, f"track-section-{s['scenario']}-{s['clamp']}-{file_tag(s['pad'])}{tag}.json", s, rows,
                    f"track-section {s['scenario']} {s['clamp']} {s['pad']}")
 
 

@@ -1,0 +1,94 @@
+"""Seat layout of the long rail sections (``--seats``, ``--seat-spacing-mm``): the derived rail
+body recipe, the option values, the body arguments and the wheel positions (no body is made
+here; the section on a 0.65 m layout is solved in test_track_section.py)."""
+
+from __future__ import annotations
+
+import tomllib
+
+import pytest
+
+from cadfem.errors import InputError
+from mbs.analyses import track_section as ts
+
+
+def test_spacing_recipe_moves_every_seat_patch(tmp_path):
+    """21 seats at s: length 21 s, the six seat / strip / head patterns at s/2 + k s with half
+    length s/6 over layers of s/3 (one element per patch, three per bay, as at 0.6 m); the rest
+    of the recipe unchanged; written once."""
+    s = 0.65
+    path = ts.spacing_recipe(s, tmp_path)
+    rec = tomllib.loads(path.read_text())
+    base = tomllib.loads(ts.LONG_RECIPE.read_text())
+    assert rec["geometry"]["length_m"] == pytest.approx(21 * s, rel=1e-15)
+    assert rec["mesh"]["layer_m"] == pytest.approx(s / 3, rel=1e-15)
+    pats = {k: p["pattern"] for k, p in rec["interfaces"]["points"].items() if "pattern" in p}
+    assert sorted(pats) == ["head", "seat", "strip_a", "strip_b", "strip_c", "strip_d"]
+    for p in pats.values():
+        assert (p["first_m"], p["step_m"], p["half_length_m"]) == pytest.approx((s / 2, s, s / 6), rel=1e-15)
+    for key in ("component", "material", "reduce", "interfaces"):
+        if key != "interfaces":
+            assert rec[key] == base[key]
+    for name, point in rec["interfaces"]["points"].items():
+        assert {k: v for k, v in point.items() if k != "pattern"} == \
+            {k: v for k, v in base["interfaces"]["points"][name].items() if k != "pattern"}
+    mtime = path.stat().st_mtime_ns
+    assert ts.spacing_recipe(s, tmp_path) == path and path.stat().st_mtime_ns == mtime
+
+
+def test_the_study_spacing_is_the_recipe_itself(tmp_path):
+    """0.6 m: rail_long.toml as it is (the study's body and cache entry, nothing written)."""
+    assert ts.spacing_recipe(0.6, tmp_path) == ts.LONG_RECIPE
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("spacing", [0.3, 1.2, float("nan")])
+def test_spacing_out_of_range_is_refused(tmp_path, spacing):
+    with pytest.raises(InputError, match="seat spacing"):
+        ts.spacing_recipe(spacing, tmp_path)
+
+
+def test_body_arguments_of_a_layout(tmp_path, monkeypatch):
+    """The study's layout makes the body it always made (no --length); other seat numbers cut the
+    recipe to n s; another spacing reads the derived recipe."""
+    calls = []
+    monkeypatch.setattr(ts, "rail_body", lambda recipe, cache, extra: calls.append((recipe, extra)) or tmp_path)
+    ts.long_rail_body(tmp_path, extra=ts.STRIP_BODY_ARGS)
+    ts.long_rail_body(tmp_path, extra=ts.STRIP_BODY_ARGS, seats=7)
+    ts.long_rail_body(tmp_path, seats=11, spacing_m=0.65)
+    assert calls[0] == (ts.LONG_RECIPE, ts.STRIP_BODY_ARGS)
+    assert calls[1] == (ts.LONG_RECIPE, (*ts.STRIP_BODY_ARGS, "--length", "4.2"))
+    assert calls[2][0] == tmp_path / "rail_long_spacing_650mm.toml" and calls[2][1] == ("--length", "7.15")
+    for bad in (4, 62, 7.0):
+        with pytest.raises(InputError, match="seats"):
+            ts.long_rail_body(tmp_path, seats=bad)
+
+
+def test_layout_options():
+    assert ts.layout_options({}) == {"seats": 21, "seat_spacing_m": 0.6}
+    assert ts.layout_options({"seats": "11", "seat-spacing-mm": "650"}) == {"seats": 11, "seat_spacing_m": 0.65}
+    for params, msg in (({"seats": "7.5"}, "whole number"), ({"seats": "3"}, "range"),
+                        ({"seat-spacing-mm": "1200"}, "range"), ({"seat-spacing-mm": "x"}, "not a number")):
+        with pytest.raises(InputError, match=msg):
+            ts.layout_options(params)
+
+
+@pytest.mark.parametrize("spacing, k", [(0.6, 2), (0.65, 2), (0.5, 3), (0.4, 3), (1.0, 1)])
+def test_wheels_stand_the_bogie_wheelbase_apart(spacing, k):
+    """Seats between the middle seat and each wheel: 2 k s nearest to 2.5 m (2.4 m at 0.6 m, the
+    study's section; 2.6 m at 0.65 m; ties to the longer)."""
+    assert ts.wheel_offset(spacing) == k
+    assert all(abs(2 * k * spacing - 2.5) <= abs(2 * j * spacing - 2.5) for j in range(1, 10))
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--scenario", "prudhomme", "--seats", "11"], "long rail sections only"),
+    (["--scenario", "typical-C", "--seats", "7.5"], "whole number"),
+    (["--scenario", "typical-C", "--seat-spacing-mm", "300"], "range 400..1000"),
+])
+def test_cli_refuses_bad_layouts_before_any_work(tmp_path, capsys, argv, message):
+    import pipeline
+
+    assert pipeline.main(["track-section", *argv, "--clamp", "skl21", "--pad", "zw700", "--out", str(tmp_path)]) == 2
+    assert message in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
