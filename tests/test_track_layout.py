@@ -82,7 +82,7 @@ def test_wheels_stand_the_bogie_wheelbase_apart(spacing, k):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--scenario", "prudhomme", "--seats", "11"], "long rail sections only"),
+    (["--scenario", "prudhomme", "--seats", "4"], "range 5..61"),
     (["--scenario", "typical-C", "--seats", "7.5"], "whole number"),
     (["--scenario", "typical-C", "--seat-spacing-mm", "300"], "range 400..1000"),
 ])

@@ -48,7 +48,8 @@ def short_sleeper_body(tmp_path_factory):
 @pytest.fixture()
 def fake_long_body(short_track_body, short_rbe2_body):
     """Stands in for track_section.long_rail_body: the short body of the asked interface set."""
-    def make(cache=None, extra=()):
+    def make(cache=None, extra=(), seats=21, spacing_m=0.6):
+        assert (seats, spacing_m) == (21, 0.6)  # the study's layout: stood in for by the short body
         return short_track_body if "track_strips" in extra else short_rbe2_body
     return make
 
@@ -433,15 +434,24 @@ def test_sweep_case_track_sleepers(fake_long_body, monkeypatch):
         track_sleepers.sweep_case({**params, "scenario": "prudhomme"})
 
 
-def test_wider_seat_spacing_moves_the_rail_more(short_track_body, tmp_path):
-    """7 seats at 0.65 m (the body of the derived recipe, made here) against the 7 at 0.6 m: the
-    seats stand at s/2 + k s, the wheels 2.6 m apart above seats 2 and 6, the line is symmetric,
-    and each seat carries more of the wheel load, so the rail head moves more."""
+
+@pytest.fixture(scope="session")
+def wide_track_body(tmp_path_factory):
+    """7 seats of 4 foot strips at 0.65 m: the body of the derived recipe (spacing_recipe)."""
+    from mbs.analyses.track_section import STRIP_BODY_ARGS, long_rail_body
+
+    return long_rail_body(tmp_path_factory.mktemp("wide_bodies"), extra=STRIP_BODY_ARGS, seats=7, spacing_m=0.65)
+
+
+def test_wider_seat_spacing_moves_the_rail_more(short_track_body, wide_track_body):
+    """7 seats at 0.65 m against the 7 at 0.6 m: the seats stand at s/2 + k s, the wheels 2.6 m
+    apart above seats 2 and 6, the line is symmetric, and each seat carries more of the wheel
+    load, so the rail head moves more."""
     from mbs.analyses.track_section import run_track_section
 
     kw = {"lateral_stiffness_N_per_m": LUMPED}
     near = run_track_section("typical-C", "skl21", "zw700", body_file=short_track_body, **kw)
-    wide = run_track_section("typical-C", "skl21", "zw700", seats=7, seat_spacing_m=0.65, body_cache=tmp_path, **kw)
+    wide = run_track_section("typical-C", "skl21", "zw700", body_file=wide_track_body, **kw)
     x = np.array(wide["displacement_line"]["x_m"])
     assert x == pytest.approx(0.325 + 0.65 * np.arange(7), abs=1e-9)
     assert (wide["seats"], wide["seat_spacing_m"]) == (7, 0.65) and (near["seats"], near["seat_spacing_m"]) == (7, 0.6)
@@ -450,3 +460,16 @@ def test_wider_seat_spacing_moves_the_rail_more(short_track_body, tmp_path):
     assert line == pytest.approx(line[::-1], abs=1e-6)
     assert wide["rail_head_lateral_mm"] > near["rail_head_lateral_mm"] * 1.01
     assert wide["loaded_seat"]["rail_foot_lateral_mm"] > near["loaded_seat"]["rail_foot_lateral_mm"]
+
+
+def test_prudhomme_on_a_wider_layout(wide_track_body):
+    """The track with sleepers on 7 sleepers at 0.65 m: the sleepers stand under the seats, the
+    ballast carries the lateral force and both wheel loads (equilibrium, whatever the layout)."""
+    from mbs.analyses.track_sleepers import run_track_sleepers
+
+    o = run_track_sleepers("skl21", "zw700", lateral_stiffness_N_per_m=LUMPED, body_file=wide_track_body)
+    assert (o["seats"], o["seat_spacing_m"]) == (7, 0.65)
+    kl = np.array(o["line"]["sleeper_lateral_kN_mm"]) * 1e6
+    f = kl * np.array(o["line"]["sleeper_ballast_lateral_mm"]) * 1e-3
+    assert f.sum() == pytest.approx(o["lateral_force_kN"] * 1e3, rel=1e-6)
+    assert sum(o["line"]["sleeper_vertical_kN"]) == pytest.approx(2 * o["wheel_load_kN"], rel=1e-6)

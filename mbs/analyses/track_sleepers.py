@@ -35,7 +35,14 @@ from mbs.analyses.options import (
     number_option,
     recipe_overrides,
 )
-from mbs.analyses.track_section import seat_layout, seat_strips, track_body
+from mbs.analyses.track_section import (
+    N_SEATS,
+    SEAT_SPACING_M,
+    layout_options,
+    seat_layout,
+    seat_strips,
+    track_body,
+)
 from mbs.scenario.body_files import resolve_body_file
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.recipe import FasteningRecipe
@@ -91,8 +98,12 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
                        pad_factor: float = 1.0, body_file: Path | None = None,
                        recipe: Path = SLEEPER_RECIPE, fastening_recipe: FasteningRecipe | None = None,
                        sleepers: str | None = None, sleeper_body: Path | None = None, cant_1_in: float | None = None,
-                       recipe_overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+                       recipe_overrides: Mapping[str, Any] | None = None, seats: int = N_SEATS,
+                       seat_spacing_m: float = SEAT_SPACING_M) -> dict[str, Any]:
     """Solve the Prud'homme case on the track section with sleepers; JSON-ready summary.
+
+    seats, seat_spacing_m : the sleepers' layout (default the study's 21 at 0.6 m; ignored with a
+        given ``body_file``, whose head patches give it; mbs.analyses.track_section.long_rail_body)
 
     sleepers : ``rigid`` (half-sleepers under the one rail) or ``flexible`` (reduced B 70 sleepers
         under both rails, mbs/track/sleepers.py); None: the recipe's ``[sleeper] model``
@@ -120,7 +131,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
         raise InputError(f"sleepers = {kind!r}; valid: {', '.join(SLEEPER_MODELS)} ({recipe} [sleeper] model)")
     n_cant = float(sl.get("rail_cant_1_in", 0.0)) if cant_1_in is None else float(cant_1_in)
     cant = cant_angle(n_cant)
-    support, body = track_body(setup, body_file)
+    support, body = track_body(setup, body_file, None, seats, seat_spacing_m)
     sleeper_file = None
     if kind == "flexible":
         sleeper_file = Path(sleeper_body) if sleeper_body is not None else flexible_sleeper_body()
@@ -170,6 +181,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     rel = head - sleeper
     out = {
         "clamp": setup.clamp.name, "pad": setup.pad.name, "foot_support": support, "sleepers": kind, "rail_cant_1_in": n_cant,
+        "seats": int(n), "seat_spacing_m": round(pitch, 9),
         "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3, "pad_factor": setup.pad_factor,
         "lateral_force_kN": H / 1e3, "wheel_load_kN": Q / 1e3, "wheel_x_m": [float(x[lead - 1]), float(x[trail - 1])],
         "rail_head_lateral_rel_sleeper_mm": float(rel.max() * 1e3),
@@ -194,7 +206,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
 
 # ---------------------------------------------------------------------- sweep contract
 SWEEP_KEYS = ("clamp", "pad", "sleepers", "sleeper-lateral-kN-mm", "lateral-stiffness-kN-mm", "preload-kN",
-              "pad-factor", "rail-cant")
+              "pad-factor", "rail-cant", "seats", "seat-spacing-mm")
 SWEEP_OUTPUTS = ("rail_head_lateral_rel_sleeper_mm", "rail_head_lateral_mm", "sleeper_lateral_max_mm",
                  "sleeper_vertical_max_kN", "gauge_widening_max_mm")
 
@@ -210,7 +222,8 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     out = run_track_sleepers(str(params["clamp"]), str(params["pad"]), sleepers=params.get("sleepers"),
                              sleeper_lateral_N_per_m=None if ks is None else ks * 1e6, cant_1_in=cant,
                              fastening_recipe=fastening_recipe(params),
-                             recipe_overrides=recipe_overrides(params, "sleepers"), **fastening_options(params))
+                             recipe_overrides=recipe_overrides(params, "sleepers"), **fastening_options(params),
+                             **layout_options(params))
     res = {key: float(out[key]) for key in SWEEP_OUTPUTS[:3]}
     res["sleeper_vertical_max_kN"] = float(max(out["line"]["sleeper_vertical_kN"]))
     if "gauge_widening_max_mm" in out:

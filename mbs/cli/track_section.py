@@ -45,10 +45,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                              "track_sleepers.toml [sleeper] rail_cant_1_in (40, as on B 70 seats), the long rail "
                              "sections 0 (the study's 5.7 states none)")
     parser.add_argument("--seats", default=None, metavar="N",
-                        help="long rail sections: number of rail seats (5-61; default 21, the study's 12.6 m); "
+                        help="number of rail seats (sleepers) (5-61; default 21, the study's 12.6 m); "
                              "another layout makes its rail body once (about 0.9 GB of memory per metre of rail)")
     parser.add_argument("--seat-spacing-mm", dest="seat_spacing", default=None, metavar="S",
-                        help="long rail sections: rail seat (sleeper) spacing [mm] (400-1000; default 600)")
+                        help="rail seat (sleeper) spacing [mm] (400-1000; default 600)")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000, or a measured "
                         "curve FILE.csv (columns deflection_mm, force_kN; docs/fastening.md)")
@@ -82,12 +82,10 @@ def handler(args: argparse.Namespace) -> int:
     kw = fastening_options({k: str(v) for k, v in opts.items() if v is not None})
     sets = set_options(args.set, ("fastening", "sleepers"))
     kw["recipe"] = fastening_recipe(sets)
+    layout = layout_options({k: v for k, v in (("seats", args.seats), ("seat-spacing-mm", args.seat_spacing))
+                             if v is not None})
     if args.scenario == "prudhomme":
-        for opt, val in (("--seats", args.seats), ("--seat-spacing-mm", args.seat_spacing)):
-            if val is not None:
-                raise InputError(f"{opt} applies to the long rail sections only; the track with sleepers "
-                                 "(prudhomme) has the study's 21 seats at 0.6 m")
-        return _prudhomme(args, kw, recipe_overrides(sets, "sleepers"))
+        return _prudhomme(args, kw, recipe_overrides(sets, "sleepers"), layout)
     if any(k.startswith("sleepers.") for k in sets):
         raise InputError(f"--set sleepers.* applies to --scenario prudhomme (the track with sleepers) only; "
                          f"{args.scenario} is the rail on rigid sleepers")
@@ -96,8 +94,6 @@ def handler(args: argparse.Namespace) -> int:
         if val is not None:
             raise InputError(f"{opt} applies to --scenario prudhomme (the track with sleepers) only; "
                              f"{args.scenario} is the rail on rigid sleepers")
-    layout = layout_options({k: v for k, v in (("seats", args.seats), ("seat-spacing-mm", args.seat_spacing))
-                             if v is not None})
     s = run_track_section(args.scenario, args.clamp, args.pad, **kw, **layout,
                           cant_1_in=0.0 if args.rail_cant is None else args.rail_cant)
     if args.compare_lab:
@@ -111,9 +107,16 @@ def handler(args: argparse.Namespace) -> int:
     if "lab_vs_track" in s:
         rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
     # another seat layout than the study's: its own file (seats x spacing)
-    tag = "" if layout == layout_options({}) else f"-{s['seats']}x{s['seat_spacing_m'] * 1e3:g}mm"
-    return _report(args.out, f"track-section-{s['scenario']}-{s['clamp']}-{file_tag(s['pad'])}{tag}.json", s, rows,
+    return _report(args.out, f"track-section-{s['scenario']}-{s['clamp']}-{file_tag(s['pad'])}{_layout_tag(s, layout)}.json",
+                   s, rows,
                    f"track-section {s['scenario']} {s['clamp']} {s['pad']}")
+
+
+def _layout_tag(summary: dict, layout: dict) -> str:
+    """The file-name suffix of a seat layout other than the study's (``-<seats>x<spacing>mm``)."""
+    from mbs.analyses.track_section import layout_options
+
+    return "" if layout == layout_options({}) else f"-{summary['seats']}x{summary['seat_spacing_m'] * 1e3:g}mm"
 
 
 def _report(out: Path, name: str, summary: dict, rows: list[tuple[str, str]], title: str) -> int:
@@ -127,14 +130,14 @@ def _report(out: Path, name: str, summary: dict, rows: list[tuple[str, str]], ti
     return 0
 
 
-def _prudhomme(args: argparse.Namespace, kw: dict, sleeper_overrides: dict) -> int:
+def _prudhomme(args: argparse.Namespace, kw: dict, sleeper_overrides: dict, layout: dict) -> int:
     from mbs.analyses.track_sleepers import run_track_sleepers
 
     s = run_track_sleepers(args.clamp, args.pad, lateral_stiffness_N_per_m=kw["lateral_stiffness_N_per_m"],
                            preload_N=kw["preload_N"], pad_factor=kw["pad_factor"], fastening_recipe=kw["recipe"],
                            recipe_overrides=sleeper_overrides,
                            sleeper_lateral_N_per_m=None if args.sleeper_lateral is None else args.sleeper_lateral * 1e6,
-                           sleepers=args.sleepers, sleeper_body=args.sleeper_body, cant_1_in=args.rail_cant)
+                           sleepers=args.sleepers, sleeper_body=args.sleeper_body, cant_1_in=args.rail_cant, **layout)
     rows = [("lateral force [kN] over 2 m / wheel load [kN]", f"{s['lateral_force_kN']:.1f} / {s['wheel_load_kN']:.0f}"),
             ("rail head lateral rel. sleeper, max [mm]", f"{s['rail_head_lateral_rel_sleeper_mm']:.3f}"),
             ("rail head lateral, max [mm]", f"{s['rail_head_lateral_mm']:.3f}"),
@@ -143,5 +146,7 @@ def _prudhomme(args: argparse.Namespace, kw: dict, sleeper_overrides: dict) -> i
                                                               else "upright"))]
     if "gauge_widening_max_mm" in s:
         rows.append(("gauge widening, max [mm]", f"{s['gauge_widening_max_mm']:.3f}"))
-    return _report(args.out, f"track-section-prudhomme-{s['clamp']}-{file_tag(s['pad'])}.json", s, rows,
+    rows.append(("seats / spacing [mm]", f"{s['seats']} / {s['seat_spacing_m'] * 1e3:.0f}"))
+    return _report(args.out, f"track-section-prudhomme-{s['clamp']}-{file_tag(s['pad'])}{_layout_tag(s, layout)}.json",
+                   s, rows,
                    f"track-section prudhomme {s['clamp']} {s['pad']}")
