@@ -473,3 +473,89 @@ def test_prudhomme_on_a_wider_layout(wide_track_body):
     f = kl * np.array(o["line"]["sleeper_ballast_lateral_mm"]) * 1e-3
     assert f.sum() == pytest.approx(o["lateral_force_kN"] * 1e3, rel=1e-6)
     assert sum(o["line"]["sleeper_vertical_kN"]) == pytest.approx(2 * o["wheel_load_kN"], rel=1e-6)
+
+
+#: the pad's two Gauss points along the rail: +-0.09 m / sqrt(3) (fastening.toml points_along = 2, 180 mm)
+PAD_GAUSS_X = 0.09 / math.sqrt(3)
+
+
+def _beam_on_seats(x_seats, k_seat, V, load_seat, length, EI, kGA, half=0.1, a=PAD_GAUSS_X):
+    """Vertical deflection [m] of a Timoshenko beam (exact two-node elements, 5 mm) on the rail
+    seats as the track model has them: each seat's pad as two unilateral springs k/2 at the pad's
+    Gauss points +-a along the rail, acting on the rigid-body fit (mean and slope) of the beam
+    over the seat patch +-half (the rbe3 strips); V on the head patch of ``load_seat`` spread as
+    its mean. Returns the patch means at the seats."""
+    xs = np.unique(np.round(np.concatenate([np.linspace(0.0, length, int(length / 0.005) + 1),
+                                            x_seats - half, x_seats + half]), 12))
+    n = xs.size
+    K = np.zeros((2 * n, 2 * n))
+    for e in range(n - 1):
+        L = xs[e + 1] - xs[e]
+        phi = 12.0 * EI / (kGA * L * L)
+        ke = EI / (L**3 * (1.0 + phi)) * np.array(
+            [[12, 6 * L, -12, 6 * L], [6 * L, (4 + phi) * L * L, -6 * L, (2 - phi) * L * L],
+             [-12, -6 * L, 12, -6 * L], [6 * L, (2 - phi) * L * L, -6 * L, (4 + phi) * L * L]])
+        K[2 * e:2 * e + 4, 2 * e:2 * e + 4] += ke
+    fits = []
+    for c in x_seats:
+        idx = np.where(np.abs(xs - c) <= half + 1e-9)[0]
+        w = np.zeros(idx.size)
+        w[:-1] += 0.5 * np.diff(xs[idx])
+        w[1:] += 0.5 * np.diff(xs[idx])
+        gm, gs = np.zeros(2 * n), np.zeros(2 * n)
+        gm[2 * idx] = w / w.sum()
+        gs[2 * idx] = w * (xs[idx] - c) / np.sum(w * (xs[idx] - c) ** 2)
+        fits.append((gm, gs))
+    F = V * fits[load_seat - 1][0]
+    active = np.ones((len(x_seats), 2), dtype=bool)
+    for _ in range(30):
+        Kt = K.copy()
+        for j, (gm, gs) in enumerate(fits):
+            for s, sign in enumerate((-1.0, 1.0)):
+                g = gm + sign * a * gs
+                Kt += 0.5 * k_seat * (1.0 if active[j, s] else 1e-6) * np.outer(g, g)
+        u = np.linalg.solve(Kt, F)
+        now = np.array([[(gm + sign * a * gs) @ u > 0.0 for sign in (-1.0, 1.0)] for gm, gs in fits])
+        if np.array_equal(now, active):
+            break
+        active = now
+    return np.array([gm @ u for gm, _ in fits])
+
+
+def test_long_rail_on_soft_pads_follows_beam_theory(short_track_body, short_rbe2_body):
+    """Clamps and guide plates removed, a soft linear pad (30 kN/mm a seat: the pads, not the
+    rail's local deformation, give way), 100 kN down on the middle seat of the 4.2 m rail: the
+    foot's vertical displacement above every seat (the strips' mean) is the Timoshenko beam's on
+    the same supports (EI of the 60E2 section, shear coefficient from its shear flow, 0.42), to
+    2 % of the largest; the lifted end seats too. Shear matters: the Euler-Bernoulli beam is
+    stiffer at the load. rbe2 seats (a rigid foot over every 0.2 m seat patch) make the rail
+    stiffer than either beam."""
+    from test_labtest_physics import linear_setup
+
+    from cadfem.geometry.rail_profiles import rail_profile
+    from cadfem.geometry.section import section_properties
+    from cadfem.geometry.shear import shear_coefficient
+    from mbs.analyses.track_section import seat_layout
+    from mbs.track.assembly import RailLoad, solve_rail_on_seats
+
+    k_v, V = 30e6, 100e3
+    setup = linear_setup(k_v, 0.2)
+    prof = rail_profile("60E2")
+    sec = section_properties(prof.segments)
+    E, nu = 210e9, 0.3
+    EI, kGA = E * sec.Ixx_m4, shear_coefficient(prof.outline(2e-4)) * E / (2 * (1 + nu)) * sec.area_m2
+    x, _ = seat_layout(short_track_body)
+    n, mid = x.size, (x.size + 1) // 2
+    load = [RailLoad(f"head_{mid}", (0.0, 0.0, V), (0.0, 0.0, 0.0))]
+    sol = solve_rail_on_seats(short_track_body, [f"seat_{i}" for i in range(1, n + 1)], setup, load,
+                              seat_strips=[[f"{p}_{i}" for p in ("strip_a", "strip_b", "strip_c", "strip_d")]
+                                           for i in range(1, n + 1)])
+    w = np.array([sol.foot_motion(i)[0][2] for i in range(n)])
+    beam = _beam_on_seats(x, k_v, V, mid, 4.2, EI, kGA)
+    bending_only = _beam_on_seats(x, k_v, V, mid, 4.2, EI, 1e6 * kGA)
+    assert w[0] < 0.0 and beam[0] < 0.0  # the rail ends lift off their pads
+    assert np.abs(w - beam).max() < 0.02 * beam.max()
+    assert bending_only[mid - 1] < w[mid - 1]
+    rbe2 = solve_rail_on_seats(short_rbe2_body, [f"seat_{i}" for i in range(1, n + 1)], setup, load)
+    w_rigid = np.array([rbe2.point_displacement(f"rail.seat_{i}", (0.0, 0.0, 0.0))[2] for i in range(1, n + 1)])
+    assert w_rigid[mid - 1] < bending_only[mid - 1]
