@@ -84,7 +84,7 @@ def spacing_recipe(spacing_m: float, folder: Path | None = None) -> Path:
     s = spacing_m
     text = LONG_RECIPE.read_text()
     fixed = {"length_m = 12.6": f"length_m = {N_SEATS * s!r}", "layer_m = 0.2": f"layer_m = {s / 3.0!r}",
-             _PATTERN: _PATTERN.replace("0.3", repr(s / 2.0)).replace("0.6", repr(s)).replace("0.1", repr(s / 6.0))}
+             _PATTERN: f'pattern = {{ axis = "x", first_m = {s / 2.0!r}, step_m = {s!r}, half_length_m = {s / 6.0!r} }}'}
     for old, new in fixed.items():
         n = len(re.findall(rf"^{re.escape(old)}$", text, flags=re.MULTILINE))
         if n != (_N_PATTERNS if old == _PATTERN else 1):
