@@ -81,8 +81,23 @@ def test_wheels_stand_the_bogie_wheelbase_apart(spacing, k):
     assert all(abs(2 * k * spacing - 2.5) <= abs(2 * j * spacing - 2.5) for j in range(1, 10))
 
 
+@pytest.mark.parametrize("wheelbase, k", [(3.0, 3), (1.2, 1), (0.5, 1), (9.6, 8)])
+def test_wheel_offset_of_another_wheelbase(wheelbase, k):
+    """At 0.6 m: 3.0 m -> 3.6 m (k 3; 2.4 m and 3.6 m tie, the longer), 1.2 m -> k 1, at least one seat."""
+    assert ts.wheel_offset(0.6, wheelbase) == k
+
+
+def test_wheelbase_option():
+    assert ts.wheelbase_option({}) == {"wheelbase_m": 2.5}
+    assert ts.wheelbase_option({"wheelbase-mm": "3000"}) == {"wheelbase_m": 3.0}
+    with pytest.raises(InputError, match="range"):
+        ts.wheelbase_option({"wheelbase-mm": "20000"})
+
+
 @pytest.mark.parametrize("argv, message", [
     (["--scenario", "prudhomme", "--seats", "4"], "range 5..61"),
+    (["--scenario", "prudhomme", "--wheelbase-mm", "3000"], "sleepers.prudhomme.wheelbase_m"),
+    (["--scenario", "typical-C", "--wheelbase-mm", "200"], "range 500..10000"),
     (["--scenario", "typical-C", "--seats", "7.5"], "whole number"),
     (["--scenario", "typical-C", "--seat-spacing-mm", "300"], "range 400..1000"),
 ])

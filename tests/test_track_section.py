@@ -559,3 +559,23 @@ def test_long_rail_on_soft_pads_follows_beam_theory(short_track_body, short_rbe2
     rbe2 = solve_rail_on_seats(short_rbe2_body, [f"seat_{i}" for i in range(1, n + 1)], setup, load)
     w_rigid = np.array([rbe2.point_displacement(f"rail.seat_{i}", (0.0, 0.0, 0.0))[2] for i in range(1, n + 1)])
     assert w_rigid[mid - 1] < bending_only[mid - 1]
+
+
+def test_wheelbase_places_the_wheels_and_closer_wheels_add_up(short_track_body):
+    """``wheelbase_m`` 1.2 m: the wheels stand 2 seats apart (above seats 3 and 5 of 7), and the
+    rail between them carries both wheels' lateral loads: its largest head displacement exceeds
+    that of the 2.4 m default, whose wheels hardly interact."""
+    from mbs.analyses.track_section import run_track_section
+
+    kw = {"lateral_stiffness_N_per_m": LUMPED, "body_file": short_track_body}
+    far = run_track_section("typical-C", "skl21", "zw700", **kw)
+    near = run_track_section("typical-C", "skl21", "zw700", wheelbase_m=1.2, **kw)
+    assert np.diff(far["loads"]["wheel_x_m"])[0] == pytest.approx(2.4, abs=1e-9)
+    assert np.diff(near["loads"]["wheel_x_m"])[0] == pytest.approx(1.2, abs=1e-9)
+    assert near["loads"]["wheelbase_asked_m"] == 1.2
+    assert near["rail_head_lateral_mm"] > far["rail_head_lateral_mm"]
+    # the middle seat, 0.6 m from both close wheels (1.2 m from the far ones): 0.80 against 0.30 mm
+    mid = 3
+    assert near["displacement_line"]["rail_head_lateral_mm"][mid] > 2.0 * far["displacement_line"]["rail_head_lateral_mm"][mid]
+    with pytest.raises(InputError, match="wheelbase"):
+        run_track_section("typical-C", "skl21", "zw700", wheelbase_m=0.1, **kw)

@@ -57,8 +57,10 @@ SEAT_SPACING_M = 0.6
 #: accepted numbers of seats and seat spacings [m] of other sections
 SEATS_RANGE = (5, 61)
 SPACING_RANGE_M = (0.4, 1.0)
-#: the assumed bogie wheelbase [m]; the wheels stand above seats (see the module docstring)
+#: the assumed bogie wheelbase [m] (``wheelbase_m`` sets another); the wheels stand above seats
+#: (see the module docstring)
 BOGIE_WHEELBASE_M = 2.5
+WHEELBASE_RANGE_M = (0.5, 10.0)
 #: the wheels stand above the middle seat +- this many seats at 0.6 m (1.2 m each side)
 WHEEL_OFFSET_SEATS = 2
 #: rail_long.toml's lines that set the seat layout (each must occur as written: checked)
@@ -66,9 +68,10 @@ _PATTERN = 'pattern = { axis = "x", first_m = 0.3, step_m = 0.6, half_length_m =
 _N_PATTERNS = 6  # seat, strip_a .. strip_d, head
 
 
-def wheel_offset(spacing_m: float) -> int:
-    """Seats between the middle seat and each wheel: the wheelbase 2 k s nearest to BOGIE_WHEELBASE_M."""
-    return max(1, math.floor(BOGIE_WHEELBASE_M / (2.0 * spacing_m) + 0.5))
+def wheel_offset(spacing_m: float, wheelbase_m: float = BOGIE_WHEELBASE_M) -> int:
+    """Seats between the middle seat and each wheel: the wheelbase 2 k s nearest to ``wheelbase_m``
+    (ties to the longer), at least one seat."""
+    return max(1, math.floor(wheelbase_m / (2.0 * spacing_m) + 0.5))
 
 
 def spacing_recipe(spacing_m: float, folder: Path | None = None) -> Path:
@@ -154,7 +157,7 @@ def seat_strip_names(n: int) -> list[list[str]]:
     return [[f"{p}_{i}" for p in STRIP_POINTS] for i in range(1, n + 1)]
 
 
-def seat_layout(body_file: Path) -> tuple[np.ndarray, tuple[int, int]]:
+def seat_layout(body_file: Path, wheelbase_m: float = BOGIE_WHEELBASE_M) -> tuple[np.ndarray, tuple[int, int]]:
     """(x of the seats 1..n [m], the two wheel seats: the middle one +- 2) of a rail body: the seats
     are where the head patches head_1..head_n stand, above a seat_i (rbe2) or its foot strips
     (reads only the interface table of the file, docs/flexbody-format.md)."""
@@ -172,7 +175,7 @@ def seat_layout(body_file: Path) -> tuple[np.ndarray, tuple[int, int]]:
                          f"(seat_i or strip_a_i .. strip_d_i, and head_i), found {n}")
     x = np.array([ref[f"head_{i}"][0] for i in range(1, n + 1)])
     mid = (n + 1) // 2
-    k = wheel_offset(float(np.median(np.diff(x))))
+    k = wheel_offset(float(np.median(np.diff(x))), wheelbase_m)
     if mid - k < 1 or mid + k > n:
         raise InputError(f"{body_file}: {n} rail seats at {np.median(np.diff(x)) * 1e3:.0f} mm cannot carry two wheels "
                          f"{2 * k} seats apart about the middle seat; give >= {2 * k + 1} seats")
@@ -193,8 +196,11 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
                       preload_N: float | None = None, pad_factor: float = 1.0, body_file: Path | None = None,
                       body_cache: Path | None = None, results_dir: Path | None = None,
                       recipe: FasteningRecipe | None = None, cant_1_in: float = 0.0, seats: int = N_SEATS,
-                      seat_spacing_m: float = SEAT_SPACING_M) -> dict[str, Any]:
+                      seat_spacing_m: float = SEAT_SPACING_M, wheelbase_m: float = BOGIE_WHEELBASE_M) -> dict[str, Any]:
     """Solve the long rail section; returns the JSON-ready summary (mm / kN keys).
+
+    wheelbase_m : the two wheels stand above the seats 2 k apart whose distance is nearest to it
+        (default the assumed 2.5 m bogie: 2.4 m at 0.6 m); ``loads.wheel_x_m`` says where
 
     seats, seat_spacing_m : the section's layout (default the study's 21 at 0.6 m; ignored with a
         given ``body_file``, whose head patches give the layout)
@@ -210,7 +216,10 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
     setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
                             pad_factor=pad_factor, results_dir=results_dir, recipe=recipe)
     support, body = track_body(setup, body_file, body_cache, seats, seat_spacing_m)
-    x, wheels = seat_layout(body)
+    lo, hi = WHEELBASE_RANGE_M
+    if not (math.isfinite(wheelbase_m) and lo <= wheelbase_m <= hi):
+        raise InputError(f"wheelbase {wheelbase_m:g} m is outside {lo:g}..{hi:g} m")
+    x, wheels = seat_layout(body, wheelbase_m)
     n = x.size
     seats = [f"seat_{i}" for i in range(1, n + 1)]
     cant = cant_angle(float(cant_1_in))
@@ -233,7 +242,7 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
         "rail_head_lateral_at_m": float(x[k]),
         "displacement_line": {"x_m": x.tolist(), "rail_head_lateral_mm": (line * 1e3).tolist()},
         "loads": {"L_kN": c["L_kN"], "V_kN": c["V_kN"], "y_mm": c["y_mm"], "z_mm": c["z_mm"],
-                  "wheel_x_m": [float(x[s - 1]) for s in wheels]},
+                  "wheel_x_m": [float(x[s - 1]) for s in wheels], "wheelbase_asked_m": float(wheelbase_m)},
         "loaded_seat": {key: loaded[key] for key in ("rail_foot_lateral_mm", "rail_rotation_deg", "element_forces")},
         "fastening": {"foot_support": support,
                       "lateral_stiffness_kN_mm": None if lateral_stiffness_N_per_m is None
@@ -283,9 +292,15 @@ def layout_options(params: dict[str, Any]) -> dict[str, Any]:
     return {"seats": N_SEATS if n is None else int(n), "seat_spacing_m": SEAT_SPACING_M if sp is None else sp * 1e-3}
 
 
+def wheelbase_option(params: dict[str, Any]) -> dict[str, float]:
+    """``wheelbase_m`` of :func:`run_track_section` from the CLI / sweep value ``wheelbase-mm``."""
+    w = number_option(params, "wheelbase-mm", WHEELBASE_RANGE_M[0] * 1e3, WHEELBASE_RANGE_M[1] * 1e3)
+    return {"wheelbase_m": BOGIE_WHEELBASE_M if w is None else w * 1e-3}
+
+
 # ---------------------------------------------------------------------- sweep contract
 SWEEP_KEYS = ("scenario", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "rail-cant",
-              "seats", "seat-spacing-mm")
+              "seats", "seat-spacing-mm", "wheelbase-mm")
 SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_head_lateral_at_m", "rail_foot_lateral_mm", "rail_rotation_deg")
 
 
@@ -297,7 +312,7 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     cant = number_option(params, "rail-cant", 0.0, CANT_RANGE[1])
     out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
                             **fastening_options(params), cant_1_in=0.0 if cant is None else cant,
-                            recipe=fastening_recipe(params), **layout_options(params))
+                            recipe=fastening_recipe(params), **layout_options(params), **wheelbase_option(params))
     return {"rail_head_lateral_mm": out["rail_head_lateral_mm"], "rail_head_lateral_at_m": out["rail_head_lateral_at_m"],
             "rail_foot_lateral_mm": out["loaded_seat"]["rail_foot_lateral_mm"],
             "rail_rotation_deg": out["loaded_seat"]["rail_rotation_deg"]}

@@ -49,6 +49,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                              "another layout makes its rail body once (about 0.9 GB of memory per metre of rail)")
     parser.add_argument("--seat-spacing-mm", dest="seat_spacing", default=None, metavar="S",
                         help="rail seat (sleeper) spacing [mm] (400-1000; default 600)")
+    parser.add_argument("--wheelbase-mm", dest="wheelbase", default=None, metavar="W",
+                        help="long rail sections: the two wheels stand above the seats whose distance is nearest "
+                             "to W [mm] (500-10000; default 2500, an assumed bogie: 2400 at 600 mm spacing); "
+                             "prudhomme: --set sleepers.prudhomme.wheelbase_m=...")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000, or a measured "
                         "curve FILE.csv (columns deflection_mm, force_kN; docs/fastening.md)")
@@ -76,6 +80,7 @@ def handler(args: argparse.Namespace) -> int:
         compare_with_lab,
         layout_options,
         run_track_section,
+        wheelbase_option,
     )
 
     opts = {"lateral-stiffness-kN-mm": args.lateral, "preload-kN": args.preload, "pad-factor": args.pad_factor}
@@ -85,6 +90,9 @@ def handler(args: argparse.Namespace) -> int:
     layout = layout_options({k: v for k, v in (("seats", args.seats), ("seat-spacing-mm", args.seat_spacing))
                              if v is not None})
     if args.scenario == "prudhomme":
+        if args.wheelbase is not None:
+            raise InputError("--wheelbase-mm applies to the long rail sections; the Prud'homme wheelbase is "
+                             "--set sleepers.prudhomme.wheelbase_m=M (track_sleepers.toml)")
         return _prudhomme(args, kw, recipe_overrides(sets, "sleepers"), layout)
     if any(k.startswith("sleepers.") for k in sets):
         raise InputError(f"--set sleepers.* applies to --scenario prudhomme (the track with sleepers) only; "
@@ -94,7 +102,8 @@ def handler(args: argparse.Namespace) -> int:
         if val is not None:
             raise InputError(f"{opt} applies to --scenario prudhomme (the track with sleepers) only; "
                              f"{args.scenario} is the rail on rigid sleepers")
-    s = run_track_section(args.scenario, args.clamp, args.pad, **kw, **layout,
+    wb = wheelbase_option({} if args.wheelbase is None else {"wheelbase-mm": args.wheelbase})
+    s = run_track_section(args.scenario, args.clamp, args.pad, **kw, **layout, **wb,
                           cant_1_in=0.0 if args.rail_cant is None else args.rail_cant)
     if args.compare_lab:
         s["lab_vs_track"] = compare_with_lab(s, **kw)
@@ -103,7 +112,8 @@ def handler(args: argparse.Namespace) -> int:
             ("loaded seat: foot lateral [mm]", f"{s['loaded_seat']['rail_foot_lateral_mm']:.3f}"),
             ("loaded seat: rail rotation [deg]", f"{s['loaded_seat']['rail_rotation_deg']:.3f}"),
             ("rail cant", f"1:{s['rail_cant_1_in']:g}" if s["rail_cant_1_in"] else "upright"),
-            ("seats / spacing [mm]", f"{s['seats']} / {s['seat_spacing_m'] * 1e3:.0f}")]
+            ("seats / spacing [mm]", f"{s['seats']} / {s['seat_spacing_m'] * 1e3:.0f}"),
+            ("wheels at x [m]", " / ".join(f"{v:.2f}" for v in s["loads"]["wheel_x_m"]))]
     if "lab_vs_track" in s:
         rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
     # another seat layout than the study's: its own file (seats x spacing)
@@ -113,10 +123,13 @@ def handler(args: argparse.Namespace) -> int:
 
 
 def _layout_tag(summary: dict, layout: dict) -> str:
-    """The file-name suffix of a seat layout other than the study's (``-<seats>x<spacing>mm``)."""
-    from mbs.analyses.track_section import layout_options
+    """The file-name suffix of a seat layout other than the study's (``-<seats>x<spacing>mm``) and of
+    another wheelbase than the assumed 2.5 m (``-wb<wheelbase asked>mm``)."""
+    from mbs.analyses.track_section import BOGIE_WHEELBASE_M, layout_options
 
-    return "" if layout == layout_options({}) else f"-{summary['seats']}x{summary['seat_spacing_m'] * 1e3:g}mm"
+    tag = "" if layout == layout_options({}) else f"-{summary['seats']}x{summary['seat_spacing_m'] * 1e3:g}mm"
+    wb = summary.get("loads", {}).get("wheelbase_asked_m", BOGIE_WHEELBASE_M)
+    return tag if wb == BOGIE_WHEELBASE_M else f"{tag}-wb{wb * 1e3:g}mm"
 
 
 def _report(out: Path, name: str, summary: dict, rows: list[tuple[str, str]], title: str) -> int:
