@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
+import time
+from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import TextIO
 
 
 def cache_dir(env_var: str, kind: str) -> Path:
@@ -13,3 +18,15 @@ def cache_dir(env_var: str, kind: str) -> Path:
         return Path(env)
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     return Path(base) / "cadfem-mbs" / kind
+
+
+@contextlib.contextmanager
+def making(what: str, args: Sequence[str], stream: TextIO | None = None) -> Iterator[None]:
+    """A long step's progress: one line on stderr before a CAD-FEM stage runs to fill a cache
+    (``what``, the ``pipeline.py`` arguments) and one with its time after it succeeded."""
+    out = stream if stream is not None else sys.stderr
+    print(f"{what}: not in the cache, made once now by `pipeline.py {' '.join(map(str, args))}` "
+          "(this can take minutes) ...", file=out, flush=True)
+    t0 = time.perf_counter()
+    yield
+    print(f"{what}: made in {time.perf_counter() - t0:.0f} s", file=out, flush=True)

@@ -196,6 +196,26 @@ def test_component_cache_is_filled_once_by_parallel_workers(tmp_path):
     assert (tmp_path / "calls.txt").read_text().count("1") == 1
 
 
+
+def test_a_component_analysis_run_into_the_cache_says_so(tmp_path, monkeypatch, capsys):
+    """The clamp analyses a cold cache runs (minutes each) are announced on stderr and timed."""
+    import subprocess
+    from pathlib import Path
+
+    from mbs.track import params
+
+    def run(cmd, **kw):
+        (Path(cmd[cmd.index("--out") + 1]) / "skl14.preload.json").write_text('{"clamp_force_N": 1.0}')
+        return subprocess.CompletedProcess(cmd, 0, "", "")
+
+    monkeypatch.setattr(params.subprocess, "run", run)
+    req = params.AnalysisRequest(("preload", "--clamp", "skl14"), "skl14.preload.json", "preload-skl14.json", ())
+    path = params._run_stage(req, tmp_path)
+    err = capsys.readouterr().err
+    assert path.is_file()
+    assert "component analysis preload-skl14: not in the cache, made once now by `pipeline.py preload --clamp skl14`" in err
+    assert "component analysis preload-skl14: made in" in err
+
 def test_measured_pad_curve_runs_the_lab_test(fake_lab_body, monkeypatch, tmp_path):  # noqa: F811
     """``--pad FILE.csv``: a measured curve written from the Zw 700 table gives the built-in
     Zw 700 lab test to round-off (lumped and component lateral models); the JSON names the pad

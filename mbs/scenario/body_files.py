@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from cadfem.errors import InputError
-from mbs.cache import cache_dir
+from mbs.cache import cache_dir, making
 
 _RUN_PIPELINE = "import sys, pipeline; sys.exit(pipeline.main(sys.argv[1:]))"
 
@@ -53,7 +53,7 @@ def resolve_body_file(file: str, make: Sequence[str] | None, base_dir: Path, cac
     if target.is_file():
         return target
     cache.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=cache, prefix=".make-") as tmp:
+    with tempfile.TemporaryDirectory(dir=cache, prefix=".make-") as tmp, making(where, make):
         cmd = [sys.executable, "-c", _RUN_PIPELINE, *[str(a) for a in make], "--out", tmp]
         proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
         made = sorted(Path(tmp).glob("*.fbody.h5"))

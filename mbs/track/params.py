@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from cadfem.errors import InputError
-from mbs.cache import cache_dir
+from mbs.cache import cache_dir, making
 from mbs.track.recipe import REPO_ROOT, FasteningRecipe
 
 _RUN_PIPELINE = "import sys, pipeline; sys.exit(pipeline.main(sys.argv[1:]))"
@@ -97,7 +97,8 @@ def _run_stage(req: AnalysisRequest, cache: Path) -> Path:
 
 def _compute_stage(req: AnalysisRequest, cache: Path, target: Path) -> Path:
     """Run the stage into a temporary folder of the cache and move its result to ``target``."""
-    with tempfile.TemporaryDirectory(dir=cache, prefix=".run-") as tmp:
+    with tempfile.TemporaryDirectory(dir=cache, prefix=".run-") as tmp, \
+            making(f"component analysis {req.frozen_name.removesuffix('.json')}", req.args):
         cmd = [sys.executable, "-c", _RUN_PIPELINE, *req.args, "--out", tmp]
         proc = subprocess.run(cmd, capture_output=True, text=True, check=False, cwd=REPO_ROOT)
         made = Path(tmp) / req.output
