@@ -14,12 +14,12 @@ the clamp analyses. Tables 22-24: category C, Skl 21, Zw 1000 as the study state
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from frozen_components import add_components_arg, use_components
 
 
 def _cell(v: float | None, ndig: int = 2) -> str:
@@ -28,7 +28,7 @@ def _cell(v: float | None, ndig: int = 2) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--components", type=Path, default=None, help="folder of frozen component results")
+    add_components_arg(ap)
     ap.add_argument("--lateral-model", choices=("lumped", "components"), default="lumped")
     ap.add_argument("--clamps", default=None, metavar="A,B",
                     help="only these clamps in Tables 14-15 (e.g. skl14,skl21: the frozen results hold no Skl 28 stiffness)")
@@ -38,8 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--stop-sensitivity", action="store_true",
                     help="only the middle-bend stop's clearance / stiffness sensitivity (category C, Skl 21)")
     args = ap.parse_args(argv)
-    if args.components is not None:
-        os.environ["MBS_COMPONENT_RESULTS"] = str(args.components.resolve())
+    use_components(args.components)
     from cadfem.cli.common import print_table
     from mbs.analyses.lab_tables import deviation_summary, table14_15
     from mbs.analyses.labtest import lab_rail_body, sweep_case

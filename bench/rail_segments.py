@@ -17,7 +17,6 @@ chain, the deviations, coordinates, wall time and peak memory. The bodies go to 
 from __future__ import annotations
 
 import argparse
-import os
 import resource
 import sys
 import tempfile
@@ -28,6 +27,7 @@ import numpy as np
 
 # the repository root first: bench/mbs.py would shadow the mbs package
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from frozen_components import add_components_arg, use_components
 
 SEAT_SPACING_M = 0.6
 #: the end sections of a cell, appended to the long recipe (rbe2: each section stays plane and rigid)
@@ -48,7 +48,7 @@ def cell_body(per_cell: int, cache: Path | None) -> Path:
     """The reduced cell of ``per_cell`` seats: rail_long.toml cut to 0.6 per_cell m, its foot strips
     and head patches, and rbe2 end sections (Guyan, in the body cache)."""
     from mbs.analyses.labtest import rail_body
-    from mbs.analyses.track_section import LONG_RECIPE
+    from mbs.track.rail_layout import LONG_RECIPE
 
     recipe = Path(tempfile.gettempdir()) / "rail_cell_bench.toml"
     recipe.write_text(LONG_RECIPE.read_text() + END_POINTS)
@@ -60,8 +60,9 @@ def chain_line(cell: Path, n_seats: int, per_cell: int, k_join: float, scenario:
                pad: str) -> tuple[np.ndarray, int]:
     """(gauge-point lateral displacement above every seat [m], coordinates) of the chained rail."""
     from mbs.analyses.labtest import fastening_setup
-    from mbs.analyses.track_section import STRIP_POINTS, WHEEL_OFFSET_SEATS, wheel_load
+    from mbs.analyses.track_section import STRIP_POINTS, wheel_load
     from mbs.track.assembly import RailLoad, solve_rail_on_seats
+    from mbs.track.rail_layout import WHEEL_OFFSET_SEATS
 
     if n_seats % per_cell:
         raise SystemExit(f"{n_seats} seats are not a whole number of {per_cell}-seat cells")
@@ -102,10 +103,9 @@ def main() -> int:
     ap.add_argument("--scenario", default="typical-C")
     ap.add_argument("--clamp", default="skl21")
     ap.add_argument("--pad", default="zw700")
-    ap.add_argument("--components", type=Path, default=None, help="folder of frozen component results")
+    add_components_arg(ap)
     args = ap.parse_args()
-    if args.components is not None:
-        os.environ["MBS_COMPONENT_RESULTS"] = str(args.components.resolve())
+    use_components(args.components)
     from mbs.analyses.track_section import (
         N_SEATS,
         STRIP_BODY_ARGS,

@@ -9,7 +9,6 @@ Prints per case the model, coordinates, wall time, peak memory and the head disp
 from __future__ import annotations
 
 import argparse
-import os
 import resource
 import sys
 import time
@@ -17,6 +16,7 @@ from pathlib import Path
 
 # the repository root first: bench/mbs.py would shadow the mbs package
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from frozen_components import add_components_arg, use_components
 
 
 def main() -> int:
@@ -26,10 +26,9 @@ def main() -> int:
     ap.add_argument("--clamp", default="skl21")
     ap.add_argument("--lateral-kN-mm", dest="lateral", type=float, default=70.0)
     ap.add_argument("--rail-cant", dest="cant", type=float, default=None, help="1:N (0 upright; default the recipe's)")
-    ap.add_argument("--components", type=Path, default=None, help="folder of frozen component results")
+    add_components_arg(ap)
     args = ap.parse_args()
-    if args.components is not None:
-        os.environ["MBS_COMPONENT_RESULTS"] = str(args.components.resolve())
+    use_components(args.components)
     from mbs.analyses.track_sleepers import run_track_sleepers
 
     print(f"{'model':>9} {'pad':>7} {'coords':>7} {'wall s':>7} {'peak GB':>8} {'rel mm':>7} {'abs mm':>7} "

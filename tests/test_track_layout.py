@@ -6,10 +6,12 @@ from __future__ import annotations
 
 import tomllib
 
+import numpy as np
 import pytest
 
 from cadfem.errors import InputError
 from mbs.analyses import track_section as ts
+from mbs.track import rail_layout as rl
 
 
 def test_spacing_recipe_moves_every_seat_patch(tmp_path):
@@ -17,9 +19,9 @@ def test_spacing_recipe_moves_every_seat_patch(tmp_path):
     length s/6 over layers of s/3 (one element per patch, three per bay, as at 0.6 m); the rest
     of the recipe unchanged; written once."""
     s = 0.65
-    path = ts.spacing_recipe(s, tmp_path)
+    path = rl.spacing_recipe(s, tmp_path)
     rec = tomllib.loads(path.read_text())
-    base = tomllib.loads(ts.LONG_RECIPE.read_text())
+    base = tomllib.loads(rl.LONG_RECIPE.read_text())
     assert rec["geometry"]["length_m"] == pytest.approx(21 * s, rel=1e-15)
     assert rec["mesh"]["layer_m"] == pytest.approx(s / 3, rel=1e-15)
     pats = {k: p["pattern"] for k, p in rec["interfaces"]["points"].items() if "pattern" in p}
@@ -33,19 +35,19 @@ def test_spacing_recipe_moves_every_seat_patch(tmp_path):
         assert {k: v for k, v in point.items() if k != "pattern"} == \
             {k: v for k, v in base["interfaces"]["points"][name].items() if k != "pattern"}
     mtime = path.stat().st_mtime_ns
-    assert ts.spacing_recipe(s, tmp_path) == path and path.stat().st_mtime_ns == mtime
+    assert rl.spacing_recipe(s, tmp_path) == path and path.stat().st_mtime_ns == mtime
 
 
 def test_the_study_spacing_is_the_recipe_itself(tmp_path):
     """0.6 m: rail_long.toml as it is (the study's body and cache entry, nothing written)."""
-    assert ts.spacing_recipe(0.6, tmp_path) == ts.LONG_RECIPE
+    assert rl.spacing_recipe(0.6, tmp_path) == rl.LONG_RECIPE
     assert list(tmp_path.iterdir()) == []
 
 
 @pytest.mark.parametrize("spacing", [0.3, 1.2, float("nan")])
 def test_spacing_out_of_range_is_refused(tmp_path, spacing):
     with pytest.raises(InputError, match="seat spacing"):
-        ts.spacing_recipe(spacing, tmp_path)
+        rl.spacing_recipe(spacing, tmp_path)
 
 
 def test_body_arguments_of_a_layout(tmp_path, monkeypatch):
@@ -56,8 +58,8 @@ def test_body_arguments_of_a_layout(tmp_path, monkeypatch):
     ts.long_rail_body(tmp_path, extra=ts.STRIP_BODY_ARGS)
     ts.long_rail_body(tmp_path, extra=ts.STRIP_BODY_ARGS, seats=7)
     ts.long_rail_body(tmp_path, seats=11, spacing_m=0.65)
-    assert calls[0] == (ts.LONG_RECIPE, ts.STRIP_BODY_ARGS)
-    assert calls[1] == (ts.LONG_RECIPE, (*ts.STRIP_BODY_ARGS, "--length", "4.2"))
+    assert calls[0] == (rl.LONG_RECIPE, ts.STRIP_BODY_ARGS)
+    assert calls[1] == (rl.LONG_RECIPE, (*ts.STRIP_BODY_ARGS, "--length", "4.2"))
     assert calls[2][0] == tmp_path / "rail_long_spacing_650mm.toml" and calls[2][1] == ("--length", "7.15")
     for bad in (4, 62, 7.0):
         with pytest.raises(InputError, match="seats"):
@@ -77,14 +79,14 @@ def test_layout_options():
 def test_wheels_stand_the_bogie_wheelbase_apart(spacing, k):
     """Seats between the middle seat and each wheel: 2 k s nearest to 2.5 m (2.4 m at 0.6 m, the
     study's section; 2.6 m at 0.65 m; ties to the longer)."""
-    assert ts.wheel_offset(spacing) == k
+    assert rl.wheel_offset(spacing) == k
     assert all(abs(2 * k * spacing - 2.5) <= abs(2 * j * spacing - 2.5) for j in range(1, 10))
 
 
 @pytest.mark.parametrize("wheelbase, k", [(3.0, 3), (1.2, 1), (0.5, 1), (9.6, 8)])
 def test_wheel_offset_of_another_wheelbase(wheelbase, k):
     """At 0.6 m: 3.0 m -> 3.6 m (k 3; 2.4 m and 3.6 m tie, the longer), 1.2 m -> k 1, at least one seat."""
-    assert ts.wheel_offset(0.6, wheelbase) == k
+    assert rl.wheel_offset(0.6, wheelbase) == k
 
 
 def test_wheelbase_option():
@@ -107,3 +109,16 @@ def test_cli_refuses_bad_layouts_before_any_work(tmp_path, capsys, argv, message
     assert pipeline.main(["track-section", *argv, "--clamp", "skl21", "--pad", "zw700", "--out", str(tmp_path)]) == 2
     assert message in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_seat_positions_do_not_ask_for_the_long_rail_wheels(monkeypatch):
+    """5 seats at 0.4 m: the long rail's 2.5 m wheels (k = 3) do not fit and seat_layout says so;
+    seat_positions (the track with sleepers, which places its own wheelbase) reads the seats alone."""
+    x = 0.2 + 0.4 * np.arange(5)
+    ref = {f"{p}_{i}": (float(x[i - 1]), 0.0, 0.0) for i in range(1, 6)
+           for p in ("head", "strip_a", "strip_b", "strip_c", "strip_d")}
+    monkeypatch.setattr(ts, "interface_points", lambda body: ref)
+    assert ts.seat_positions("body.fbody.h5") == pytest.approx(x)
+    with pytest.raises(InputError, match="cannot carry two wheels 6 seats apart"):
+        ts.seat_layout("body.fbody.h5")
+    assert ts.seat_layout("body.fbody.h5", wheelbase_m=0.8)[1] == (2, 4)

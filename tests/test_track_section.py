@@ -488,38 +488,41 @@ def _beam_on_seats(x_seats, k_seat, V, load_seat, length, EI, kGA, half=0.1, a=P
     xs = np.unique(np.round(np.concatenate([np.linspace(0.0, length, int(length / 0.005) + 1),
                                             x_seats - half, x_seats + half]), 12))
     n = xs.size
+    L = np.diff(xs)
+    phi = 12.0 * EI / (kGA * L * L)
+    o = np.ones_like(L)
+    # (n - 1, 4, 4) exact two-node Timoshenko element stiffnesses, DOFs (w, theta) per node
+    ke = (EI / (L**3 * (1.0 + phi)))[:, None, None] * np.stack([
+        np.stack([12 * o, 6 * L, -12 * o, 6 * L], -1),
+        np.stack([6 * L, (4 + phi) * L * L, -6 * L, (2 - phi) * L * L], -1),
+        np.stack([-12 * o, -6 * L, 12 * o, -6 * L], -1),
+        np.stack([6 * L, (2 - phi) * L * L, -6 * L, (4 + phi) * L * L], -1)], 1)
+    dofs = 2 * np.arange(n - 1)[:, None] + np.arange(4)
     K = np.zeros((2 * n, 2 * n))
-    for e in range(n - 1):
-        L = xs[e + 1] - xs[e]
-        phi = 12.0 * EI / (kGA * L * L)
-        ke = EI / (L**3 * (1.0 + phi)) * np.array(
-            [[12, 6 * L, -12, 6 * L], [6 * L, (4 + phi) * L * L, -6 * L, (2 - phi) * L * L],
-             [-12, -6 * L, 12, -6 * L], [6 * L, (2 - phi) * L * L, -6 * L, (4 + phi) * L * L]])
-        K[2 * e:2 * e + 4, 2 * e:2 * e + 4] += ke
-    fits = []
-    for c in x_seats:
+    np.add.at(K, (dofs[:, :, None], dofs[:, None, :]), ke)
+    # per seat: the patch mean (means) and the two pad springs' displacements mean -+ a slope (G),
+    # trapezoid weights over the patch's nodes
+    G = np.zeros((2 * len(x_seats), 2 * n))
+    means = np.zeros((len(x_seats), 2 * n))
+    for j, c in enumerate(x_seats):
         idx = np.where(np.abs(xs - c) <= half + 1e-9)[0]
         w = np.zeros(idx.size)
         w[:-1] += 0.5 * np.diff(xs[idx])
         w[1:] += 0.5 * np.diff(xs[idx])
-        gm, gs = np.zeros(2 * n), np.zeros(2 * n)
-        gm[2 * idx] = w / w.sum()
-        gs[2 * idx] = w * (xs[idx] - c) / np.sum(w * (xs[idx] - c) ** 2)
-        fits.append((gm, gs))
-    F = V * fits[load_seat - 1][0]
-    active = np.ones((len(x_seats), 2), dtype=bool)
+        means[j, 2 * idx] = w / w.sum()
+        slope = w * (xs[idx] - c) / np.sum(w * (xs[idx] - c) ** 2)
+        G[2 * j, 2 * idx] = means[j, 2 * idx] - a * slope
+        G[2 * j + 1, 2 * idx] = means[j, 2 * idx] + a * slope
+    F = V * means[load_seat - 1]
+    active = np.ones(G.shape[0], dtype=bool)
     for _ in range(30):
-        Kt = K.copy()
-        for j, (gm, gs) in enumerate(fits):
-            for s, sign in enumerate((-1.0, 1.0)):
-                g = gm + sign * a * gs
-                Kt += 0.5 * k_seat * (1.0 if active[j, s] else 1e-6) * np.outer(g, g)
-        u = np.linalg.solve(Kt, F)
-        now = np.array([[(gm + sign * a * gs) @ u > 0.0 for sign in (-1.0, 1.0)] for gm, gs in fits])
+        k = 0.5 * k_seat * np.where(active, 1.0, 1e-6)
+        u = np.linalg.solve(K + G.T @ (k[:, None] * G), F)
+        now = G @ u > 0.0
         if np.array_equal(now, active):
             break
         active = now
-    return np.array([gm @ u for gm, _ in fits])
+    return means @ u
 
 
 def test_long_rail_on_soft_pads_follows_beam_theory(short_track_body, short_rbe2_body):

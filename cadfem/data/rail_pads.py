@@ -226,12 +226,11 @@ def pad_by_name(name: str) -> RailPad:
     working folder)."""
     if str(name).lower().endswith(".csv"):
         return pad_from_csv(Path(name))
-    key = str(name).replace(" ", "").replace("_", "").lower()
-    for p in PAD_NAMES:
-        if p.lower() == key:
-            return rail_pad(p)
-    raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(p.lower() for p in PAD_NAMES)}, "
-                     "or a measured curve FILE.csv (columns deflection_mm, force_kN)")
+    try:
+        return rail_pad(str(name))
+    except InputError:
+        raise InputError(f"unknown rail pad {name!r}; valid pads: {', '.join(p.lower() for p in PAD_NAMES)}, "
+                         "or a measured curve FILE.csv (columns deflection_mm, force_kN)") from None
 
 
 @lru_cache(maxsize=1)

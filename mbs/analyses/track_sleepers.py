@@ -39,7 +39,7 @@ from mbs.analyses.track_section import (
     N_SEATS,
     SEAT_SPACING_M,
     layout_options,
-    seat_layout,
+    seat_positions,
     seat_strips,
     track_body,
 )
@@ -135,7 +135,7 @@ def run_track_sleepers(clamp: str, pad: str, *, sleeper_lateral_N_per_m: float |
     sleeper_file = None
     if kind == "flexible":
         sleeper_file = Path(sleeper_body) if sleeper_body is not None else flexible_sleeper_body()
-    x, _ = seat_layout(body)
+    x = seat_positions(body)
     n = x.size
     pitch = float(np.median(np.diff(x)))
     wb = round(float(pru["wheelbase_m"]) / pitch)

@@ -116,7 +116,7 @@ def handler(args: argparse.Namespace) -> int:
             ("wheels at x [m]", " / ".join(f"{v:.2f}" for v in s["loads"]["wheel_x_m"]))]
     if "lab_vs_track" in s:
         rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
-    # another seat layout than the study's: its own file (seats x spacing)
+    # another seat layout or wheelbase than the study's: its own file (_layout_tag)
     return _report(args.out, f"track-section-{s['scenario']}-{s['clamp']}-{file_tag(s['pad'])}{_layout_tag(s, layout)}.json",
                    s, rows,
                    f"track-section {s['scenario']} {s['clamp']} {s['pad']}")
