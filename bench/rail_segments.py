@@ -38,10 +38,13 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from frozen_components import add_components_arg, use_components
 
+from mbs.track.rail_cells import HEAD_WEB_Z_M, WEB_FOOT_Z_M
+
 SEAT_SPACING_M = 0.6
-#: z (down from the rail top) and y levels of the 60E2 section between its head, web and foot, and
-#: across the foot, set off the mesh's node levels so that no node falls on two patches [m]
-HEAD_WEB_Z, WEB_FOOT_Z = 0.04537, 0.14519
+#: z (down from the rail top) levels of the 60E2 section between its head, web and foot (those of
+#: track-section --cells, mbs/track/rail_cells.py), the web's thirds and y levels across the foot,
+#: set off the mesh's node levels so that no node falls on two patches [m]
+HEAD_WEB_Z, WEB_FOOT_Z = HEAD_WEB_Z_M, WEB_FOOT_Z_M
 WEB_THIRDS_Z = (0.07863, 0.11191)
 FOOT_Y = (-0.03763, 0.00013, 0.03737)
 #: joint sections: name -> the patches of an end section, (suffix, y range, z range) [m]; each

@@ -5,6 +5,7 @@ here; the section on a 0.65 m layout is solved in test_track_section.py)."""
 from __future__ import annotations
 
 import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -122,3 +123,94 @@ def test_seat_positions_do_not_ask_for_the_long_rail_wheels(monkeypatch):
     with pytest.raises(InputError, match="cannot carry two wheels 6 seats apart"):
         ts.seat_layout("body.fbody.h5")
     assert ts.seat_layout("body.fbody.h5", wheelbase_m=0.8)[1] == (2, 4)
+
+
+# ---------------------------------------------------------------------- rail from cells
+def test_cells_name_and_place_every_seat():
+    """21 seats in 3-seat cells: seat 10 is the first seat of the 4th cell (body rail_4), every
+    seat keeps its x along the rail, the joints pair each cell's end_b patches with the next
+    cell's end_a patches."""
+    from mbs.track import rail_cells as rc
+
+    cells = rc.RailCells(21, 3, 0.6)
+    assert (cells.n_cells, cells.cell_length_m) == (7, pytest.approx(1.8))
+    assert cells.locate(1) == ("rail", 1) and cells.locate(10) == ("rail_4", 1) and cells.locate(21) == ("rail_7", 3)
+    assert cells.name(11, "strip_a") == "rail_4.strip_a_2"
+    x = cells.seat_x([0.3, 0.9, 1.5])
+    assert x == pytest.approx(0.3 + 0.6 * np.arange(21))
+    sc = cells.scenario(Path("cell.fbody.h5"))
+    assert list(sc["bodies"]) == ["rail", *(f"rail_{c}" for c in range(2, 8))]
+    assert sc["bodies"]["rail_3"]["position_m"] == pytest.approx([3.6, 0.0, 0.0])
+    joints = sc["forces"]
+    assert len(joints) == 6 * len(rc.JOINT_PATCHES)
+    assert joints["joint_2_web"]["a"] == "rail_2.end_b_web" and joints["joint_2_web"]["b"] == "rail_3.end_a_web"
+    assert all(j["stiffness"] == [rc.JOINT_STIFFNESS] * 6 for j in joints.values())
+    # a cant turns every cell about its foot centre: the foot centre stays where it was
+    A = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(0.025), -np.sin(0.025)], [0.0, np.sin(0.025), np.cos(0.025)]])
+    foot = np.array([0.0, 0.0, 0.172])
+    b = cells.scenario(Path("cell.fbody.h5"), A, foot)["bodies"]["rail_2"]
+    assert np.array(b["position_m"]) + A @ foot == pytest.approx([1.8, 0.0, 0.172])
+
+
+def test_cells_refuse_a_layout_they_do_not_divide():
+    from mbs.track import rail_cells as rc
+
+    with pytest.raises(InputError, match="valid cells: 1, 3, 7, 21"):
+        rc.RailCells(21, 4, 0.6)
+    with pytest.raises(InputError, match="1..21"):
+        rc.RailCells(21, 0, 0.6)
+    with pytest.raises(InputError, match="outside 1..21"):
+        rc.RailCells(21, 3, 0.6).locate(22)
+
+
+def test_cell_recipe_adds_the_end_patches(tmp_path):
+    """The cell recipe is the layout's recipe plus six rbe3 end patches (head / web / foot at x =
+    min and max) that cover the section's height without overlapping; the body arguments ask for
+    them and cut the rail to P s."""
+    from mbs.track import rail_cells as rc
+
+    path = rc.cell_recipe(rl.LONG_RECIPE, tmp_path)
+    rec = tomllib.loads(path.read_text())
+    orig = tomllib.loads(rl.LONG_RECIPE.read_text())
+    pts = rec["interfaces"]["points"]
+    assert set(pts) - set(orig["interfaces"]["points"]) == set(rc.end_interfaces())
+    z = [pts[f"end_a_{p}"]["z_m"] for p, _ in rc.JOINT_PATCHES]
+    assert all(z[i][1] == z[i + 1][0] for i in range(len(z) - 1)) and z[0][0] < 0.0 and z[-1][1] > 0.172
+    assert all(pts[n]["coupling"] == "rbe3" for n in rc.end_interfaces())
+    assert rc.cell_recipe(rl.LONG_RECIPE, tmp_path) == path  # written once, read back the same
+    args = rc.cell_body_args(3, 0.65, "track_strips")
+    assert args == ("--interfaces", "track_strips," + ",".join(rc.end_interfaces()), "--length", "1.95")
+    assert rc.cell_body_args(1, 0.6, None)[1].startswith("track,")
+
+
+def test_joint_twins_must_face_each_other():
+    from mbs.track import rail_cells as rc
+
+    pts = {f"{e}_{p}": np.array([x, 0.0, 0.1]) for e, x in (("end_a", 0.0), ("end_b", 0.6)) for p, _ in rc.JOINT_PATCHES}
+    rc.check_joint_twins(pts, 0.6, "cell")
+    pts["end_b_web"] = np.array([0.6, 0.001, 0.1])
+    with pytest.raises(InputError, match="patches web do not face"):
+        rc.check_joint_twins(pts, 0.6, "cell")
+
+
+def test_cells_option():
+    assert ts.cells_option({}) == {"cells": None}
+    assert ts.cells_option({"cells": "3"}) == {"cells": 3}
+    with pytest.raises(InputError, match="whole number"):
+        ts.cells_option({"cells": "1.5"})
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--scenario", "typical-C", "--cells", "4"], "valid cells: 1, 3, 7, 21"),
+    (["--scenario", "typical-C", "--seats", "7", "--cells", "2"], "valid cells: 1, 7"),
+    (["--scenario", "prudhomme", "--cells", "3"], "--cells applies to the long rail sections"),
+])
+def test_cli_refuses_bad_cells(tmp_path, capsys, monkeypatch, argv, message):
+    """Refused before any body is made (the component analyses are the frozen ones)."""
+    import pipeline
+
+    monkeypatch.setenv("MBS_COMPONENT_RESULTS", str(Path(__file__).parent / "data" / "component_results"))
+    monkeypatch.setattr(ts, "rail_body", lambda *a, **k: pytest.fail("a body was made"))
+    assert pipeline.main(["track-section", *argv, "--clamp", "skl21", "--pad", "zw700", "--out", str(tmp_path)]) == 2
+    assert message in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []

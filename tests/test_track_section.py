@@ -582,3 +582,30 @@ def test_wheelbase_places_the_wheels_and_closer_wheels_add_up(short_track_body):
     assert near["displacement_line"]["rail_head_lateral_mm"][mid] > 2.0 * far["displacement_line"]["rail_head_lateral_mm"][mid]
     with pytest.raises(InputError, match="wheelbase"):
         run_track_section("typical-C", "skl21", "zw700", wheelbase_m=0.1, **kw)
+
+
+def test_rail_from_cells_matches_the_one_body(short_track_body):
+    """The 4.2 m rail as 7 cells of one seat joined at rbe3 head / web / foot patches
+    (mbs/track/rail_cells.py) against the one body: the loaded seat's head within 1 % (measured
+    +0.5 % on the lumped 70 kN/mm seats), the whole line within 0.01 mm; and as one cell of 7
+    seats (end patches on free ends add no stiffness: the one body's answer, symmetric)."""
+    from mbs.analyses.track_section import run_track_section
+
+    kw = {"lateral_stiffness_N_per_m": LUMPED, "seats": 7, "body_cache": short_track_body.parent}
+    one = run_track_section("typical-C", "skl21", "zw700", lateral_stiffness_N_per_m=LUMPED, body_file=short_track_body)
+    ref = np.array(one["displacement_line"]["rail_head_lateral_mm"])
+    for per_cell, rel, line_tol in ((1, 1e-2, 1e-2), (7, 1e-6, 1e-6)):
+        out = run_track_section("typical-C", "skl21", "zw700", cells=per_cell, **kw)
+        line = np.array(out["displacement_line"]["rail_head_lateral_mm"])
+        assert out["rail_cells"]["cells"] == 7 // per_cell and out["rail_cells"]["seats_per_cell"] == per_cell
+        assert out["displacement_line"]["x_m"] == pytest.approx(one["displacement_line"]["x_m"], abs=1e-12)
+        assert out["loads"]["wheel_x_m"] == one["loads"]["wheel_x_m"]
+        assert out["rail_head_lateral_mm"] == pytest.approx(one["rail_head_lateral_mm"], rel=rel), per_cell
+        assert np.abs(line - ref).max() <= line_tol, (per_cell, line - ref)
+        if per_cell == 7:  # one body: symmetric (the chain is 0.16 % off symmetric, within line_tol:
+            # the joint bushings measure in their marker a's axes; swapping a and b mirrors it)
+            assert line == pytest.approx(line[::-1], abs=1e-5)
+        ef, ef1 = out["loaded_seat"]["element_forces"], one["loaded_seat"]["element_forces"]
+        assert set(ef) == set(ef1) and set(ef["clamp_toes_N"]) == set(ef1["clamp_toes_N"])
+    with pytest.raises(InputError, match="no body file"):
+        run_track_section("typical-C", "skl21", "zw700", cells=1, body_file=short_track_body, **kw)

@@ -39,7 +39,13 @@ from mbs.analyses.options import (
     recipe_overrides,
 )
 from mbs.scenario.body_files import resolve_body_file
-from mbs.track.assembly import MAX_CYCLES, RailLoad, SolvedRail, solve_rail_on_seats
+from mbs.track.assembly import (
+    MAX_CYCLES,
+    RailLoad,
+    SolvedRail,
+    rail_marker,
+    solve_rail_on_seats,
+)
 from mbs.track.data.study_tables import (
     EN13481_2_LOAD_CASES,
     K_LFA_COLUMN_BOUNDARY_N_PER_M,
@@ -304,14 +310,14 @@ def summarize(sol: SolvedRail, setup: FasteningSetup, seat: str = SEAT_INTERFACE
     """
     rec = setup.recipe
     gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m") - load_ref[2])
-    d_head = sol.point_displacement(f"rail.{load_marker}", gauge)
-    d_head_pre = sol.point_displacement(f"rail.{load_marker}", gauge, q=sol.q_pre)
+    d_head = sol.point_displacement(rail_marker(load_marker), gauge)
+    d_head_pre = sol.point_displacement(rail_marker(load_marker), gauge, q=sol.q_pre)
     if sol.strips and sol.strips[seat_index] is not None:  # flexible foot: mean over its strips
         d_foot, roll = sol.foot_motion(seat_index)
     else:
-        d_foot = sol.point_displacement(f"rail.{seat}", (0.0, 0.0, 0.0))
-        roll = sol.roll(f"rail.{seat}")
-    roll_head = sol.roll(f"rail.{load_marker}")
+        d_foot = sol.point_displacement(rail_marker(seat), (0.0, 0.0, 0.0))
+        roll = sol.roll(rail_marker(seat))
+    roll_head = sol.roll(rail_marker(load_marker))
     block_out: dict[str, Any] | None = None
     if block is not None:
         # the block's rigid motion at the gauge point and at the seat reference (its marker)

@@ -2,6 +2,8 @@
 fastening model of the lab test at every seat (rigid sleepers), two wheel loads. Other sections:
 ``seats`` (5..61) and ``seat_spacing_m`` (0.4..1.0 m) make the rail body of that layout once
 (:func:`long_rail_body`; memory to make it about 0.9 GB per metre of rail with the foot strips).
+``cells = P`` builds the rail from cells of P seats joined at their end sections instead
+(mbs/track/rail_cells.py: the memory of one P-seat cell, within 0.4 % of the one body).
 
 Each wheel load is the wheel-rail contact force of the study's vehicle runs (Table 18: typical
 cases of EN 13481-1; Table 20: EN 13481-2 limits for ballasted track): L lateral (outwards, +y),
@@ -19,6 +21,7 @@ test of the same category, clamp and pad (Tables 19 and 21).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +44,13 @@ from mbs.analyses.options import (
 )
 from mbs.track.assembly import RailLoad, solve_rail_on_seats
 from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
+from mbs.track.rail_cells import DESCRIPTION as CELL_JOINTS
+from mbs.track.rail_cells import (
+    RailCells,
+    cell_body_args,
+    cell_recipe,
+    check_joint_twins,
+)
 from mbs.track.rail_layout import (
     BOGIE_WHEELBASE_M,
     N_SEATS,
@@ -127,15 +137,40 @@ def seat_positions(body_file: Path) -> np.ndarray:
 
 def seat_layout(body_file: Path, wheelbase_m: float = BOGIE_WHEELBASE_M) -> tuple[np.ndarray, tuple[int, int]]:
     """(x of the seats 1..n [m], the two wheel seats: the middle one +- k, 2 k seats nearest to
-    ``wheelbase_m``) of a rail body (:func:`seat_positions`, :func:`wheel_offset`)."""
+    ``wheelbase_m``) of a rail body (:func:`seat_positions`, :func:`wheel_seats`)."""
     x = seat_positions(body_file)
+    return x, wheel_seats(x, wheelbase_m, str(body_file))
+
+
+def wheel_seats(x: np.ndarray, wheelbase_m: float, where: str) -> tuple[int, int]:
+    """The two wheel seats (1-based) over seats at x (n,) [m]: the middle one +- k (:func:`wheel_offset`)."""
     n = x.size
     mid = (n + 1) // 2
     k = wheel_offset(float(np.median(np.diff(x))), wheelbase_m)
     if mid - k < 1 or mid + k > n:
-        raise InputError(f"{body_file}: {n} rail seats at {np.median(np.diff(x)) * 1e3:.0f} mm cannot carry two wheels "
+        raise InputError(f"{where}: {n} rail seats at {np.median(np.diff(x)) * 1e3:.0f} mm cannot carry two wheels "
                          f"{2 * k} seats apart about the middle seat; give >= {2 * k + 1} seats")
-    return x, (mid - k, mid + k)
+    return mid - k, mid + k
+
+
+def cell_track_body(setup: Any, per_cell: int, body_cache: Path | None = None, seats: int = N_SEATS,
+                    spacing_m: float = SEAT_SPACING_M) -> tuple[str, RailCells, Path, np.ndarray]:
+    """(seat support, the cells, the cell body file, x of all seats [m]) of a section built from
+    cells of ``per_cell`` seats (mbs/track/rail_cells.py), the cell made once into the body cache."""
+    lo, hi = SEATS_RANGE
+    if not (isinstance(seats, int) and lo <= seats <= hi):
+        raise InputError(f"seats = {seats!r}: give a whole number of rail seats, {lo}..{hi}")
+    support = track_support(setup.recipe)
+    cells = RailCells(seats, per_cell, spacing_m)
+    recipe = cell_recipe(spacing_recipe(spacing_m, body_cache), body_cache)
+    body = rail_body(recipe, body_cache, cell_body_args(per_cell, spacing_m,
+                                                        STRIP_BODY_ARGS[1] if support == "strips" else None))
+    pts = interface_points(body)
+    check_joint_twins(pts, cells.cell_length_m, str(body))
+    missing = [f"head_{j}" for j in range(1, per_cell + 1) if f"head_{j}" not in pts]
+    if missing:
+        raise InputError(f"{body}: the cell has no head patch {', '.join(missing)}")
+    return support, cells, body, cells.seat_x([pts[f"head_{j}"][0] for j in range(1, per_cell + 1)])
 
 
 def wheel_load(scenario: str, seat: int, cant: float = 0.0) -> RailLoad:
@@ -152,8 +187,12 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
                       preload_N: float | None = None, pad_factor: float = 1.0, body_file: Path | None = None,
                       body_cache: Path | None = None, results_dir: Path | None = None,
                       recipe: FasteningRecipe | None = None, cant_1_in: float = 0.0, seats: int = N_SEATS,
-                      seat_spacing_m: float = SEAT_SPACING_M, wheelbase_m: float = BOGIE_WHEELBASE_M) -> dict[str, Any]:
+                      seat_spacing_m: float = SEAT_SPACING_M, wheelbase_m: float = BOGIE_WHEELBASE_M,
+                      cells: int | None = None) -> dict[str, Any]:
     """Solve the long rail section; returns the JSON-ready summary (mm / kN keys).
+
+    cells : build the rail from cells of this many seats joined at their end sections
+        (mbs/track/rail_cells.py; a divisor of ``seats``); None: one body of the whole section
 
     wheelbase_m : the two wheels stand above the seats 2 k apart whose distance is nearest to it
         (default the assumed 2.5 m bogie: 2.4 m at 0.6 m); ``loads.wheel_x_m`` says where
@@ -171,23 +210,33 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
         raise InputError(f"unknown scenario {scenario!r}; valid scenarios: {', '.join(SCENARIOS)}")
     setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
                             pad_factor=pad_factor, results_dir=results_dir, recipe=recipe)
-    support, body = track_body(setup, body_file, body_cache, seats, seat_spacing_m)
     lo, hi = WHEELBASE_RANGE_M
     if not (math.isfinite(wheelbase_m) and lo <= wheelbase_m <= hi):
         raise InputError(f"wheelbase {wheelbase_m:g} m is outside {lo:g}..{hi:g} m")
-    x, wheels = seat_layout(body, wheelbase_m)
-    n = x.size
-    seats = [f"seat_{i}" for i in range(1, n + 1)]
     cant = cant_angle(float(cant_1_in))
-    loads = [wheel_load(scenario, s, cant) for s in wheels]
     foot = np.array([0.0, 0.0, setup.recipe.number("rail", "foot_z_m")])
-    placed = {"bodies": {"rail": rail_placement(body, cant_axes(cant), foot, foot)}} if cant else None
-    sol = solve_rail_on_seats(body, seats, setup, loads, seat_strips=seat_strips(support, n), extra=placed)
+    if cells is None:
+        support, body = track_body(setup, body_file, body_cache, seats, seat_spacing_m)
+        x, wheels = seat_layout(body, wheelbase_m)
+        chain = RailCells(x.size, x.size, float(np.median(np.diff(x))))
+        placed = {"bodies": {"rail": rail_placement(body, cant_axes(cant), foot, foot)}} if cant else None
+    else:
+        if body_file is not None:
+            raise InputError("cells: the cell body is made from the seat layout; give no body file")
+        support, chain, body, x = cell_track_body(setup, cells, body_cache, seats, seat_spacing_m)
+        wheels = wheel_seats(x, wheelbase_m, f"{seats} seats in cells of {cells}")
+        placed = chain.scenario(body, cant_axes(cant), foot)
+    n = x.size
+    seat_names = [chain.name(i, "seat") for i in range(1, n + 1)]
+    strips = None if support != "strips" else [[chain.name(i, p) for p in STRIP_POINTS] for i in range(1, n + 1)]
+    loads = [replace(wheel_load(scenario, s, cant), interface=chain.name(s, "head")) for s in wheels]
+    sol = solve_rail_on_seats(body, seat_names, setup, loads, seat_strips=strips, extra=placed,
+                              labels=[f"seat_{i}" for i in range(1, n + 1)])
     rec = setup.recipe
     gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m"))
-    line = np.array([sol.point_displacement(f"rail.head_{i}", gauge)[1] for i in range(1, n + 1)])
+    line = np.array([sol.point_displacement(chain.name(i, "head"), gauge)[1] for i in range(1, n + 1)])
     k = int(np.argmax(line))
-    loaded = summarize(sol, setup, seat=f"seat_{wheels[0]}", load_marker=f"head_{wheels[0]}",
+    loaded = summarize(sol, setup, seat=chain.name(wheels[0], "seat"), load_marker=chain.name(wheels[0], "head"),
                        load_ref=(0.0, 0.0, 0.0), seat_index=wheels[0] - 1)
     c = TRACK_CONTACT_FORCES[scenario]
     return {
@@ -207,6 +256,8 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
                       "pad_source": setup.pad.source,
                       "recipe_overrides": dict(setup.recipe.overrides)},
         "body_file": str(body),
+        "rail_cells": None if cells is None else {"seats_per_cell": chain.per_cell, "cells": chain.n_cells,
+                                                  "cell_length_m": chain.cell_length_m, "joints": CELL_JOINTS},
         "newton_iterations": sol.iterations,
     }
 
@@ -254,9 +305,18 @@ def wheelbase_option(params: dict[str, Any]) -> dict[str, float]:
     return {"wheelbase_m": BOGIE_WHEELBASE_M if w is None else w * 1e-3}
 
 
+def cells_option(params: dict[str, Any]) -> dict[str, int | None]:
+    """``cells`` of :func:`run_track_section` from the CLI / sweep value ``cells`` (seats per cell;
+    absent: one body)."""
+    p = number_option(params, "cells", 1, SEATS_RANGE[1])
+    if p is not None and p != int(p):
+        raise InputError(f"cells = {params['cells']!r} must be a whole number of rail seats per cell")
+    return {"cells": None if p is None else int(p)}
+
+
 # ---------------------------------------------------------------------- sweep contract
 SWEEP_KEYS = ("scenario", "clamp", "pad", "lateral-stiffness-kN-mm", "preload-kN", "pad-factor", "rail-cant",
-              "seats", "seat-spacing-mm", "wheelbase-mm")
+              "seats", "seat-spacing-mm", "wheelbase-mm", "cells")
 SWEEP_OUTPUTS = ("rail_head_lateral_mm", "rail_head_lateral_at_m", "rail_foot_lateral_mm", "rail_rotation_deg")
 
 
@@ -268,7 +328,8 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     cant = number_option(params, "rail-cant", 0.0, CANT_RANGE[1])
     out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
                             **fastening_options(params), cant_1_in=0.0 if cant is None else cant,
-                            recipe=fastening_recipe(params), **layout_options(params), **wheelbase_option(params))
+                            recipe=fastening_recipe(params), **layout_options(params), **wheelbase_option(params),
+                            **cells_option(params))
     return {"rail_head_lateral_mm": out["rail_head_lateral_mm"], "rail_head_lateral_at_m": out["rail_head_lateral_at_m"],
             "rail_foot_lateral_mm": out["loaded_seat"]["rail_foot_lateral_mm"],
             "rail_rotation_deg": out["loaded_seat"]["rail_rotation_deg"]}

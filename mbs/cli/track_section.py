@@ -53,6 +53,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="long rail sections: the two wheels stand above the seats whose distance is nearest "
                              "to W [mm] (500-10000; default 2500, an assumed bogie: 2400 at 600 mm spacing); "
                              "prudhomme: --set sleepers.prudhomme.wheelbase_m=...")
+    parser.add_argument("--cells", default=None, metavar="P",
+                        help="long rail sections: build the rail from cells of P seats (a divisor of --seats) "
+                             "joined at their end sections, each made once (the memory of P seats) instead of "
+                             "one body of the whole rail (docs/fastening.md, 'Rail from cells')")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000, or a measured "
                         "curve FILE.csv (columns deflection_mm, force_kN; docs/fastening.md)")
@@ -77,6 +81,7 @@ def handler(args: argparse.Namespace) -> int:
         set_options,
     )
     from mbs.analyses.track_section import (
+        cells_option,
         compare_with_lab,
         layout_options,
         run_track_section,
@@ -93,6 +98,8 @@ def handler(args: argparse.Namespace) -> int:
         if args.wheelbase is not None:
             raise InputError("--wheelbase-mm applies to the long rail sections; the Prud'homme wheelbase is "
                              "--set sleepers.prudhomme.wheelbase_m=M (track_sleepers.toml)")
+        if args.cells is not None:
+            raise InputError("--cells applies to the long rail sections; the Prud'homme track is one rail body")
         return _prudhomme(args, kw, recipe_overrides(sets, "sleepers"), layout)
     if any(k.startswith("sleepers.") for k in sets):
         raise InputError(f"--set sleepers.* applies to --scenario prudhomme (the track with sleepers) only; "
@@ -103,7 +110,8 @@ def handler(args: argparse.Namespace) -> int:
             raise InputError(f"{opt} applies to --scenario prudhomme (the track with sleepers) only; "
                              f"{args.scenario} is the rail on rigid sleepers")
     wb = wheelbase_option({} if args.wheelbase is None else {"wheelbase-mm": args.wheelbase})
-    s = run_track_section(args.scenario, args.clamp, args.pad, **kw, **layout, **wb,
+    cells = cells_option({} if args.cells is None else {"cells": args.cells})
+    s = run_track_section(args.scenario, args.clamp, args.pad, **kw, **layout, **wb, **cells,
                           cant_1_in=0.0 if args.rail_cant is None else args.rail_cant)
     if args.compare_lab:
         s["lab_vs_track"] = compare_with_lab(s, **kw)
@@ -114,6 +122,8 @@ def handler(args: argparse.Namespace) -> int:
             ("rail cant", f"1:{s['rail_cant_1_in']:g}" if s["rail_cant_1_in"] else "upright"),
             ("seats / spacing [mm]", f"{s['seats']} / {s['seat_spacing_m'] * 1e3:.0f}"),
             ("wheels at x [m]", " / ".join(f"{v:.2f}" for v in s["loads"]["wheel_x_m"]))]
+    if s["rail_cells"]:
+        rows.append(("rail cells x seats", f"{s['rail_cells']['cells']} x {s['rail_cells']['seats_per_cell']}"))
     if "lab_vs_track" in s:
         rows.append(("lab test (same category) [mm]", f"{s['lab_vs_track']['lab_mm']:.3f}"))
     # another seat layout or wheelbase than the study's: its own file (_layout_tag)
@@ -124,12 +134,15 @@ def handler(args: argparse.Namespace) -> int:
 
 def _layout_tag(summary: dict, layout: dict) -> str:
     """The file-name suffix of a seat layout other than the study's (``-<seats>x<spacing>mm``) and of
-    another wheelbase than the assumed 2.5 m (``-wb<wheelbase asked>mm``)."""
+    another wheelbase than the assumed 2.5 m (``-wb<wheelbase asked>mm``), and of a rail built from
+    cells (``-cells<seats per cell>``)."""
     from mbs.analyses.track_section import BOGIE_WHEELBASE_M, layout_options
 
     tag = "" if layout == layout_options({}) else f"-{summary['seats']}x{summary['seat_spacing_m'] * 1e3:g}mm"
     wb = summary.get("loads", {}).get("wheelbase_asked_m", BOGIE_WHEELBASE_M)
-    return tag if wb == BOGIE_WHEELBASE_M else f"{tag}-wb{wb * 1e3:g}mm"
+    tag = tag if wb == BOGIE_WHEELBASE_M else f"{tag}-wb{wb * 1e3:g}mm"
+    cells = summary.get("rail_cells")
+    return tag if not cells else f"{tag}-cells{cells['seats_per_cell']}"
 
 
 def _report(out: Path, name: str, summary: dict, rows: list[tuple[str, str]], title: str) -> int:

@@ -249,7 +249,7 @@ def _solve_stage_in(system: System, seats: SeatForces, K_other: np.ndarray, q: n
         return r.q, r.iterations
 
 
-def _rail_marker(name: str) -> str:
+def rail_marker(name: str) -> str:
     """``"body.interface"`` of a seat or load interface name (a bare name is on the body ``rail``)."""
     return name if "." in name else f"rail.{name}"
 
@@ -257,7 +257,8 @@ def _rail_marker(name: str) -> str:
 def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: FasteningSetup,
                         loads: Sequence[RailLoad], *, load_steps: int = 4, tol: float = 1e-9,
                         supports: Sequence[str] | None = None, extra: Mapping[str, Any] | None = None,
-                        seat_strips: Sequence[Sequence[str]] | None = None, cycles: int = 1) -> SolvedRail:
+                        seat_strips: Sequence[Sequence[str]] | None = None, cycles: int = 1,
+                        labels: Sequence[str] | None = None) -> SolvedRail:
     """Static equilibrium of the rail in ``body_file`` on rail seats at ``seat_interfaces`` under ``loads``.
 
     seat_interfaces, seat_strips and the loads' interfaces name interfaces of the body ``rail``
@@ -274,19 +275,23 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
         on again (0 -> 1), the friction elements keeping their slip from one half-cycle to the next
         (repeated loading, EN 13146-4): q is the last peak, ``SolvedRail.cycles`` every peak and
         the unloaded state after it.
+    labels : per seat, the prefix of its elements' names (``seat_9`` gives ``seat_9.pad[0]`` ...; no
+        dot in it); default the seat interface names
     """
     if not (isinstance(cycles, int) and 1 <= cycles <= MAX_CYCLES):
         raise InputError(f"cycles = {cycles!r}: give a whole number of load applications, 1..{MAX_CYCLES}")
+    if labels is not None and (len(labels) != len(seat_interfaces) or any("." in str(v) for v in labels)):
+        raise InputError(f"give one label without a dot per rail seat ({len(seat_interfaces)}), got {list(labels)!r}")
     if seat_strips is not None and len(seat_strips) != len(seat_interfaces):
         raise InputError(f"{len(seat_strips)} strip lists for {len(seat_interfaces)} rail seats")
-    anchor = [_rail_marker(name if seat_strips is None else seat_strips[i][0]) for i, name in enumerate(seat_interfaces)]
+    anchor = [rail_marker(name if seat_strips is None else seat_strips[i][0]) for i, name in enumerate(seat_interfaces)]
     markers: dict[str, Any] = {} if supports is not None else {
         f"seat_{i}": {"at": name} for i, name in enumerate(anchor)}
     data: dict[str, Any] = {
         "scenario": {"name": "rail_on_seats"},
         "bodies": {"rail": {"type": "flexible_ground", "file": str(body_file)}},
         "ground": {"markers": markers},
-        "forces": {f"load_{i}": {"type": "load", "marker": _rail_marker(ld.interface), "force_N": list(ld.force_N),
+        "forces": {f"load_{i}": {"type": "load", "marker": rail_marker(ld.interface), "force_N": list(ld.force_N),
                                  "torque_Nm": list(ld.torque_Nm), "frame": "global"} for i, ld in enumerate(loads)},
     }
     if supports is not None and len(supports) != len(seat_interfaces):
@@ -309,7 +314,7 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
         a = f"ground.seat_{i}" if supports is None else supports[i]
         if a not in base.marker_index:
             raise InputError(f"rail seat {name}: no support marker {a!r}")
-        names = [anchor[i]] if seat_strips is None else [_rail_marker(n) for n in seat_strips[i]]
+        names = [anchor[i]] if seat_strips is None else [rail_marker(n) for n in seat_strips[i]]
         missing = [n for n in names if n not in base.marker_index]
         if missing:
             raise InputError(f"{body_file}: the rail body has no interface {', '.join(map(repr, missing))}")
@@ -328,7 +333,8 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
             strips = FootStrips(tuple(idx), tuple(float(v) for v in y_ref), tuple(float(v) for v in edges),
                                 (float(z_seat[0]), float(z_seat[1]), float(z_seat[2])))
         strips_all.append(strips)
-        parts.append(add_rail_seat(spec, setup, ia, ib, i, label=name, strips=strips))
+        parts.append(add_rail_seat(spec, setup, ia, ib, i, label=name if labels is None else str(labels[i]),
+                                   strips=strips))
     seats = SeatForces(spec, setup.pad_table(), np.zeros(len(spec)), ())
     seats.m0 = seats.raw_measures(ms0)[0].copy()
     load_sets = [fs for fs in base.force_sets if fs.kind == "load"]
