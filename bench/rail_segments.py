@@ -14,9 +14,8 @@ long recipe cut to 0.6 p m, plus interfaces on both end sections), joined end to
 (FACES), each an rbe2 or rbe3 interface joined to its twin on the next cell. rbe2 patches keep the
 section piecewise plane and rigid (stiffer than the continuous rail), rbe3 patches tie only the
 patches' mean motions (softer): the two bracket the one body and close in on it as the patches
-get finer (tests/test_segment_joints.py shows the bound on a bar). Many stiff rbe2 patches (5 or 9)
-make the statics' quasi-Newton solver give way to its finite-difference fallback (minutes at 7
-seats); joints stiffer than about 1e10 do not converge at all (round-off of the bushing forces).
+get finer (tests/test_segment_joints.py shows the bound on a bar). The rbe3 head / web / foot
+joint is the one ``pipeline.py track-section --cells P`` uses (mbs/track/rail_cells.py).
 
 Prints the gauge-point lateral displacement above every seat for the one long body and each
 chain, the deviations, coordinates, wall time and peak memory. The bodies go to the body cache

@@ -587,8 +587,9 @@ def test_wheelbase_places_the_wheels_and_closer_wheels_add_up(short_track_body):
 def test_rail_from_cells_matches_the_one_body(short_track_body):
     """The 4.2 m rail as 7 cells of one seat joined at rbe3 head / web / foot patches
     (mbs/track/rail_cells.py) against the one body: the loaded seat's head within 1 % (measured
-    +0.5 % on the lumped 70 kN/mm seats), the whole line within 0.01 mm; and as one cell of 7
-    seats (end patches on free ends add no stiffness: the one body's answer, symmetric)."""
+    +0.37 % on the lumped 70 kN/mm seats), the whole line within 0.01 mm (measured 0.0034 mm),
+    symmetric; and as one cell of 7 seats (end patches on free ends add no stiffness: the one
+    body's answer)."""
     from mbs.analyses.track_section import run_track_section
 
     kw = {"lateral_stiffness_N_per_m": LUMPED, "seats": 7, "body_cache": short_track_body.parent}
@@ -602,9 +603,9 @@ def test_rail_from_cells_matches_the_one_body(short_track_body):
         assert out["loads"]["wheel_x_m"] == one["loads"]["wheel_x_m"]
         assert out["rail_head_lateral_mm"] == pytest.approx(one["rail_head_lateral_mm"], rel=rel), per_cell
         assert np.abs(line - ref).max() <= line_tol, (per_cell, line - ref)
-        if per_cell == 7:  # one body: symmetric (the chain is 0.16 % off symmetric, within line_tol:
-            # the joint bushings measure in their marker a's axes; swapping a and b mirrors it)
-            assert line == pytest.approx(line[::-1], abs=1e-5)
+        # symmetric: the joint bushings' rotation measure changes sign exactly when a and b swap
+        # (mbs.forces.base.relative_rotation_measures; a one-sided one made this chain 0.16 % lopsided)
+        assert line == pytest.approx(line[::-1], abs=1e-5)
         ef, ef1 = out["loaded_seat"]["element_forces"], one["loaded_seat"]["element_forces"]
         assert set(ef) == set(ef1) and set(ef["clamp_toes_N"]) == set(ef1["clamp_toes_N"])
     with pytest.raises(InputError, match="no body file"):

@@ -88,24 +88,32 @@ def relative_axis_measures(ms: MarkerStates, ia: np.ndarray, ib: np.ndarray, axe
     return m, ga, gb
 
 
-#: small relative rotation about marker a's x, y, z: (axis of a, axis of b) with theta_i = u_a . w_b
+#: small relative rotation about marker a's x, y, z: (axis i, axis j) with
+#: theta = (u_i . w_j - u_j . w_i) / 2 (u: a's axes, w: b's)
 ROTATION_PAIRS = ((2, 1), (0, 2), (1, 0))
 
 
 def relative_rotation_measures(ms: MarkerStates, ia: np.ndarray, ib: np.ndarray
                                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Small relative rotation of marker b w.r.t. marker a in a's frame [rad]:
-    theta_x = z_a . y_b, theta_y = x_a . z_b, theta_z = y_a . x_b (exact dot products; equal to
-    the rotation vector to first order). Returns m (N, 3), gradients on a's and b's columns (N, 3, W)."""
+    """Small relative rotation of marker b w.r.t. marker a in a's frame [rad]: the skew part of
+    A_a^T A_b, theta_x = (z_a . y_b - y_a . z_b) / 2, theta_y = (x_a . z_b - z_a . x_b) / 2,
+    theta_z = (y_a . x_b - x_a . y_b) / 2 (exact dot products; the rotation vector to first order).
+
+    The skew part, not one dot product: it is exactly zero for markers that turn together even
+    where their axes are not orthonormal (the linearized axes of a ground-referenced flexible body,
+    I + [theta x] to first order), and it changes sign exactly when a and b swap. One dot product
+    (z_a . y_b alone) carries a second-order term (-theta_y theta_z for a common rotation) that a
+    stiff bushing (1e10 N m/rad) turns into a spurious moment.
+    Returns m (N, 3), gradients on a's and b's columns (N, 3, W)."""
     Aa, Ab = ms.axes[ia], ms.axes[ib]
     Ja, Jb = ms.Jax[ia], ms.Jax[ib]
-    ia_ax = np.array([p[0] for p in ROTATION_PAIRS])
-    ib_ax = np.array([p[1] for p in ROTATION_PAIRS])
-    ua = Aa[:, :, ia_ax]  # (N, 3 comp, 3 measures)
-    wb = Ab[:, :, ib_ax]
-    m = np.einsum("ncm,ncm->nm", ua, wb)
-    ga = np.einsum("ncm,nmcw->nmw", wb, Ja[:, ia_ax])
-    gb = np.einsum("ncm,nmcw->nmw", ua, Jb[:, ib_ax])
+    i_ax = np.array([p[0] for p in ROTATION_PAIRS])
+    j_ax = np.array([p[1] for p in ROTATION_PAIRS])
+    ua_i, ua_j = Aa[:, :, i_ax], Aa[:, :, j_ax]  # (N, 3 comp, 3 measures)
+    wb_i, wb_j = Ab[:, :, i_ax], Ab[:, :, j_ax]
+    m = 0.5 * (np.einsum("ncm,ncm->nm", ua_i, wb_j) - np.einsum("ncm,ncm->nm", ua_j, wb_i))
+    ga = 0.5 * (np.einsum("ncm,nmcw->nmw", wb_j, Ja[:, i_ax]) - np.einsum("ncm,nmcw->nmw", wb_i, Ja[:, j_ax]))
+    gb = 0.5 * (np.einsum("ncm,nmcw->nmw", ua_i, Jb[:, j_ax]) - np.einsum("ncm,nmcw->nmw", ua_j, Jb[:, i_ax]))
     return m, ga, gb
 
 

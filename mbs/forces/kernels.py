@@ -42,15 +42,20 @@ def bushing_measures(pos: np.ndarray, axes: np.ndarray, Jr: np.ndarray, Jax: np.
                                - (u0 * Jr[a, 0, c] + u1 * Jr[a, 1, c] + u2 * Jr[a, 2, c]))
                 gb[n, i, c] = u0 * Jr[b, 0, c] + u1 * Jr[b, 1, c] + u2 * Jr[b, 2, c]
         if rotations:
+            # theta_r = (u_i . w_j - u_j . w_i) / 2: the skew part of A_a^T A_b (base.relative_rotation_measures)
             for r in range(3):
-                ax = ra[r]
-                bx = rb[r]
-                u0, u1, u2 = axes[a, 0, ax], axes[a, 1, ax], axes[a, 2, ax]
-                w0, w1, w2 = axes[b, 0, bx], axes[b, 1, bx], axes[b, 2, bx]
-                m[n, 3 + r] = u0 * w0 + u1 * w1 + u2 * w2
+                i = ra[r]
+                j = rb[r]
+                ui0, ui1, ui2 = axes[a, 0, i], axes[a, 1, i], axes[a, 2, i]
+                uj0, uj1, uj2 = axes[a, 0, j], axes[a, 1, j], axes[a, 2, j]
+                wi0, wi1, wi2 = axes[b, 0, i], axes[b, 1, i], axes[b, 2, i]
+                wj0, wj1, wj2 = axes[b, 0, j], axes[b, 1, j], axes[b, 2, j]
+                m[n, 3 + r] = 0.5 * ((ui0 * wj0 + ui1 * wj1 + ui2 * wj2) - (uj0 * wi0 + uj1 * wi1 + uj2 * wi2))
                 for c in range(W):
-                    ga[n, 3 + r, c] = w0 * Jax[a, ax, 0, c] + w1 * Jax[a, ax, 1, c] + w2 * Jax[a, ax, 2, c]
-                    gb[n, 3 + r, c] = u0 * Jax[b, bx, 0, c] + u1 * Jax[b, bx, 1, c] + u2 * Jax[b, bx, 2, c]
+                    ga[n, 3 + r, c] = 0.5 * ((wj0 * Jax[a, i, 0, c] + wj1 * Jax[a, i, 1, c] + wj2 * Jax[a, i, 2, c])
+                                             - (wi0 * Jax[a, j, 0, c] + wi1 * Jax[a, j, 1, c] + wi2 * Jax[a, j, 2, c]))
+                    gb[n, 3 + r, c] = 0.5 * ((ui0 * Jax[b, j, 0, c] + ui1 * Jax[b, j, 1, c] + ui2 * Jax[b, j, 2, c])
+                                             - (uj0 * Jax[b, i, 0, c] + uj1 * Jax[b, i, 1, c] + uj2 * Jax[b, i, 2, c]))
     return m, ga, gb
 
 

@@ -34,8 +34,8 @@ HEAD_WEB_Z_M, WEB_FOOT_Z_M = 0.04537, 0.14519
 #: the joint section's patches: (name, z range [m]) (y: the whole width)
 JOINT_PATCHES: tuple[tuple[str, tuple[float, float]], ...] = (
     ("head", (-1.0, HEAD_WEB_Z_M)), ("web", (HEAD_WEB_Z_M, WEB_FOOT_Z_M)), ("foot", (WEB_FOOT_Z_M, 1.0)))
-#: the joint bushings' stiffness [N/m, N m/rad] on every axis: converged (1e10 against 3e9: 0.05 % at
-#: the loaded seat) and below the round-off limit of the statics (3e10 does not converge with patches)
+#: the joint bushings' stiffness [N/m, N m/rad] on every axis: converged (3e10 gives the same head
+#: displacement within 0.02 %, docs/benchmarks.md) and well inside the statics' round-off limit
 JOINT_STIFFNESS = 1.0e10
 #: the cells' end sections: the cell's first (x = 0) and last (x = P s) section
 ENDS = (("end_a", "min"), ("end_b", "max"))
