@@ -24,9 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from cadfem.atomic import atomic_path
 from cadfem.errors import InputError
-from mbs.scenario.body_files import default_cache_dir
+from mbs.track.rail_layout import write_recipe
 
 #: z (down from the rail top) of the 60E2 section's borders between head, web and foot [m]: set off
 #: the profile mesh's node levels, so that no node falls on two patches
@@ -67,12 +66,7 @@ def cell_recipe(layout_recipe: Path, folder: Path | None = None) -> Path:
     ``folder`` (default: the body cache) as ``<stem>_cell.toml``."""
     text = (f"# {Path(layout_recipe).name} with the end sections of a rail cell (written by "
             "mbs.track.rail_cells.cell_recipe)\n" + Path(layout_recipe).read_text() + end_sections())
-    folder = Path(folder) if folder is not None else default_cache_dir()
-    path = folder / f"{Path(layout_recipe).stem}_cell.toml"
-    if not path.is_file() or path.read_text() != text:
-        with atomic_path(path) as tmp:
-            tmp.write_text(text)
-    return path
+    return write_recipe(text, f"{Path(layout_recipe).stem}_cell.toml", folder)
 
 
 def cell_body_args(per_cell: int, spacing_m: float, interface_set: str | None) -> tuple[str, ...]:

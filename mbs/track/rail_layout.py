@@ -69,8 +69,14 @@ def spacing_recipe(spacing_m: float, folder: Path | None = None) -> Path:
     if not (rec["geometry"]["length_m"] == N_SEATS * s and rec["mesh"]["layer_m"] == s / 3.0 and len(pats) == _N_PATTERNS
             and all((p["first_m"], p["step_m"], p["half_length_m"]) == (s / 2.0, s, s / 6.0) for p in pats)):
         raise InputError(f"{LONG_RECIPE}: the seat spacing {s * 1e3:g} mm did not reach every seat pattern")
+    return write_recipe(text, f"rail_long_spacing_{s * 1e3:g}mm.toml", folder)
+
+
+def write_recipe(text: str, name: str, folder: Path | None = None) -> Path:
+    """A derived body recipe ``name`` with ``text`` in ``folder`` (default: the body cache), written
+    (atomically) only where it is missing or differs, so that its body's cache entry stays."""
     folder = Path(folder) if folder is not None else default_cache_dir()
-    path = folder / f"rail_long_spacing_{s * 1e3:g}mm.toml"
+    path = folder / name
     if not path.is_file() or path.read_text() != text:
         with atomic_path(path) as tmp:
             tmp.write_text(text)
