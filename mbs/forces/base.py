@@ -93,20 +93,27 @@ def relative_axis_measures(ms: MarkerStates, ia: np.ndarray, ib: np.ndarray, axe
 ROTATION_PAIRS = ((2, 1), (0, 2), (1, 0))
 
 
-def relative_rotation_measures(ms: MarkerStates, ia: np.ndarray, ib: np.ndarray
+def relative_rotation_measures(ms: MarkerStates, ia: np.ndarray, ib: np.ndarray, R0: np.ndarray | None = None
                                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Small relative rotation of marker b w.r.t. marker a in a's frame [rad]: the skew part of
-    A_a^T A_b, theta_x = (z_a . y_b - y_a . z_b) / 2, theta_y = (x_a . z_b - z_a . x_b) / 2,
-    theta_z = (y_a . x_b - x_a . y_b) / 2 (exact dot products; the rotation vector to first order).
+    A_a^T A_b R0^T, with W = A_b R0^T (b's axes turned back by its rest rotation relative to a,
+    R0 (N, 3, 3) = A_a0^T A_b0; None: the identity, markers aligned at rest):
+    theta_x = (z_a . w_y - y_a . w_z) / 2, theta_y = (x_a . w_z - z_a . w_x) / 2,
+    theta_z = (y_a . w_x - x_a . w_y) / 2 (exact dot products; the rotation vector to first order).
 
     The skew part, not one dot product: it is exactly zero for markers that turn together even
     where their axes are not orthonormal (the linearized axes of a ground-referenced flexible body,
     I + [theta x] to first order), and it changes sign exactly when a and b swap. One dot product
     (z_a . y_b alone) carries a second-order term (-theta_y theta_z for a common rotation) that a
-    stiff bushing (1e10 N m/rad) turns into a spurious moment.
+    stiff bushing (1e10 N m/rad) turns into a spurious moment. R0 keeps it first-order exact for
+    markers that are not aligned at rest (a rail turned half a turn: without R0 the skew part of
+    diag(-1, -1, 1) (I + [phi x]) would not see phi_x, phi_y).
     Returns m (N, 3), gradients on a's and b's columns (N, 3, W)."""
     Aa, Ab = ms.axes[ia], ms.axes[ib]
     Ja, Jb = ms.Jax[ia], ms.Jax[ib]
+    if R0 is not None:
+        Ab = np.einsum("nck,njk->ncj", Ab, R0)
+        Jb = np.einsum("njk,nkcw->njcw", R0, Jb)
     i_ax = np.array([p[0] for p in ROTATION_PAIRS])
     j_ax = np.array([p[1] for p in ROTATION_PAIRS])
     ua_i, ua_j = Aa[:, :, i_ax], Aa[:, :, j_ax]  # (N, 3 comp, 3 measures)

@@ -2,7 +2,8 @@
 
 Measures ``m = [d_x, d_y, d_z, theta_x, theta_y, theta_z] - m0``: the position of marker b
 relative to marker a in a's axes [m] and the small relative rotation of b in a's frame [rad]
-(mbs.forces.base.relative_rotation_measures; valid for small relative rotations). Force law
+(mbs.forces.base.relative_rotation_measures: the skew part of A_a^T A_b R0^T, R0 the markers'
+rest relative rotation; valid for small relative rotations from rest). Force law
 ``f = F0 + K m + C m_dot`` with K, C (6, 6) per element [N/m, N/rad, N m/m, N m/rad; and per
 s], F0 the preload (6,). ``m0`` defaults to the initial measures (unstressed at the start).
 The output ``force`` is the force and moment on marker b in a's axes, ``-f`` [N, N m].
@@ -29,19 +30,22 @@ _AXES = np.arange(3)
 
 
 class Bushings(ForceSet):
-    """N bushings; K, C (N, 6, 6), F0, m0 (N, 6)."""
+    """N bushings; K, C (N, 6, 6), F0, m0 (N, 6), R0 (N, 3, 3) rest relative rotations A_a0^T A_b0
+    (None: identity, the markers aligned at rest)."""
 
     kind = "bushing"
     output_units: ClassVar[dict[str, str]] = {"force": "N, N m (on b, in a's axes: Fx Fy Fz Mx My Mz)",
                     "deflection": "m, rad (b relative to a, in a's axes)"}
 
     def __init__(self, ia: Sequence[int], ib: Sequence[int], K: np.ndarray, C: np.ndarray, F0: np.ndarray,
-                 m0: np.ndarray, entries: Sequence[Entry]) -> None:
+                 m0: np.ndarray, entries: Sequence[Entry], R0: np.ndarray | None = None) -> None:
         super().__init__(ia, ib)
         self.K = np.asarray(K, dtype=np.float64).reshape(self.n, 6, 6)
         self.C = np.asarray(C, dtype=np.float64).reshape(self.n, 6, 6)
         self.F0 = np.asarray(F0, dtype=np.float64).reshape(self.n, 6)
         self.m0 = np.asarray(m0, dtype=np.float64).reshape(self.n, 6)
+        self.R0 = (np.tile(np.eye(3), (self.n, 1, 1)) if R0 is None
+                   else np.ascontiguousarray(np.asarray(R0, dtype=np.float64).reshape(self.n, 3, 3)))
         self.entries = tuple(entries)
         self._damped = bool(np.any(self.C != 0.0))
 
@@ -51,13 +55,13 @@ class Bushings(ForceSet):
 
     def measures(self, ms: MarkerStates) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """m (N, 6), gradients on a's and b's columns (N, 6, W)."""
-        m, ga, gb = kernels.bushing_measures(ms.pos, ms.axes, ms.Jr, ms.Jax, self.ia, self.ib, True)
+        m, ga, gb = kernels.bushing_measures(ms.pos, ms.axes, ms.Jr, ms.Jax, self.ia, self.ib, True, self.R0)
         return m - self.m0, ga, gb
 
     def measures_reference(self, ms: MarkerStates) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """numpy version of :meth:`measures` (tests compare the two)."""
         mt, gat, gbt = relative_axis_measures(ms, self.ia, self.ib, _AXES)
-        mr, gar, gbr = relative_rotation_measures(ms, self.ia, self.ib)
+        mr, gar, gbr = relative_rotation_measures(ms, self.ia, self.ib, self.R0)
         m = np.concatenate([mt, mr], axis=1) - self.m0
         return m, np.concatenate([gat, gar], axis=1), np.concatenate([gbt, gbr], axis=1)
 

@@ -38,6 +38,7 @@ class Gaps(ForceSet):
         self.e = np.asarray(exponent, dtype=np.float64)
         self.c = np.asarray(c, dtype=np.float64)
         self.entries = tuple(entries)
+        self._R0 = np.zeros((0, 3, 3))  # the kernel's rest rotations: not read without rotations
 
     @property
     def conservative(self) -> bool:
@@ -45,7 +46,7 @@ class Gaps(ForceSet):
 
     def measure(self, ms: MarkerStates) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """g (N,), gradients (N, W) on a's and b's columns."""
-        m, ga, gb = kernels.bushing_measures(ms.pos, ms.axes, ms.Jr, ms.Jax, self.ia, self.ib, False)
+        m, ga, gb = kernels.bushing_measures(ms.pos, ms.axes, ms.Jr, ms.Jax, self.ia, self.ib, False, self._R0)
         rows = np.arange(self.n)
         s = self.sign
         return (s * m[rows, self.axis] - self.g0, s[:, None] * ga[rows, self.axis],

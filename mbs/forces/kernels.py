@@ -18,8 +18,9 @@ _RB = (1, 2, 0)
 
 @njit
 def bushing_measures(pos: np.ndarray, axes: np.ndarray, Jr: np.ndarray, Jax: np.ndarray, ia: np.ndarray,
-                     ib: np.ndarray, rotations: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """m (N, 3 or 6), gradients on a's and b's columns (N, 3 or 6, W)."""
+                     ib: np.ndarray, rotations: bool, R0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """m (N, 3 or 6), gradients on a's and b's columns (N, 3 or 6, W); R0 (N, 3, 3) the rest
+    relative rotations A_a0^T A_b0 (read with ``rotations`` only)."""
     N = ia.size
     W = Jr.shape[2]
     nm = 6 if rotations else 3
@@ -28,6 +29,8 @@ def bushing_measures(pos: np.ndarray, axes: np.ndarray, Jr: np.ndarray, Jax: np.
     gb = np.zeros((N, nm, W))
     ra = (2, 0, 1)
     rb = (1, 2, 0)
+    wb = np.zeros((3, 3))  # b's axes turned back by R0: wb[:, j] = sum_k axes_b[:, k] R0[j, k]
+    Jwb = np.zeros((3, 3, W))  # their gradients, Jwb[j] = sum_k R0[j, k] Jax_b[k]
     for n in range(N):
         a = ia[n]
         b = ib[n]
@@ -42,20 +45,27 @@ def bushing_measures(pos: np.ndarray, axes: np.ndarray, Jr: np.ndarray, Jax: np.
                                - (u0 * Jr[a, 0, c] + u1 * Jr[a, 1, c] + u2 * Jr[a, 2, c]))
                 gb[n, i, c] = u0 * Jr[b, 0, c] + u1 * Jr[b, 1, c] + u2 * Jr[b, 2, c]
         if rotations:
-            # theta_r = (u_i . w_j - u_j . w_i) / 2: the skew part of A_a^T A_b (base.relative_rotation_measures)
+            for j in range(3):
+                for comp in range(3):
+                    wb[comp, j] = (axes[b, comp, 0] * R0[n, j, 0] + axes[b, comp, 1] * R0[n, j, 1]
+                                   + axes[b, comp, 2] * R0[n, j, 2])
+                    for c in range(W):
+                        Jwb[j, comp, c] = (R0[n, j, 0] * Jax[b, 0, comp, c] + R0[n, j, 1] * Jax[b, 1, comp, c]
+                                           + R0[n, j, 2] * Jax[b, 2, comp, c])
+            # theta_r = (u_i . w_j - u_j . w_i) / 2: the skew part of A_a^T A_b R0^T (base.relative_rotation_measures)
             for r in range(3):
                 i = ra[r]
                 j = rb[r]
                 ui0, ui1, ui2 = axes[a, 0, i], axes[a, 1, i], axes[a, 2, i]
                 uj0, uj1, uj2 = axes[a, 0, j], axes[a, 1, j], axes[a, 2, j]
-                wi0, wi1, wi2 = axes[b, 0, i], axes[b, 1, i], axes[b, 2, i]
-                wj0, wj1, wj2 = axes[b, 0, j], axes[b, 1, j], axes[b, 2, j]
+                wi0, wi1, wi2 = wb[0, i], wb[1, i], wb[2, i]
+                wj0, wj1, wj2 = wb[0, j], wb[1, j], wb[2, j]
                 m[n, 3 + r] = 0.5 * ((ui0 * wj0 + ui1 * wj1 + ui2 * wj2) - (uj0 * wi0 + uj1 * wi1 + uj2 * wi2))
                 for c in range(W):
                     ga[n, 3 + r, c] = 0.5 * ((wj0 * Jax[a, i, 0, c] + wj1 * Jax[a, i, 1, c] + wj2 * Jax[a, i, 2, c])
                                              - (wi0 * Jax[a, j, 0, c] + wi1 * Jax[a, j, 1, c] + wi2 * Jax[a, j, 2, c]))
-                    gb[n, 3 + r, c] = 0.5 * ((ui0 * Jax[b, j, 0, c] + ui1 * Jax[b, j, 1, c] + ui2 * Jax[b, j, 2, c])
-                                             - (uj0 * Jax[b, i, 0, c] + uj1 * Jax[b, i, 1, c] + uj2 * Jax[b, i, 2, c]))
+                    gb[n, 3 + r, c] = 0.5 * ((ui0 * Jwb[j, 0, c] + ui1 * Jwb[j, 1, c] + ui2 * Jwb[j, 2, c])
+                                             - (uj0 * Jwb[i, 0, c] + uj1 * Jwb[i, 1, c] + uj2 * Jwb[i, 2, c]))
     return m, ga, gb
 
 

@@ -95,7 +95,7 @@ def build_force_sets(forces: Mapping[str, Any], where: str, lookup: MarkerLookup
     """Force sets from the [forces.*] tables; ms0 are the initial marker states (default free
     lengths and bushing offsets)."""
     springs: dict[str, list[Any]] = {"ia": [], "ib": [], "k": [], "c": [], "l0": [], "F0": [], "entries": []}
-    bush: dict[str, list[Any]] = {"ia": [], "ib": [], "K": [], "C": [], "F0": [], "m0": [], "entries": []}
+    bush: dict[str, list[Any]] = {"ia": [], "ib": [], "K": [], "C": [], "F0": [], "m0": [], "R0": [], "entries": []}
     gaps: dict[str, list[Any]] = {"ia": [], "ib": [], "axis": [], "sign": [], "g0": [], "k": [], "e": [], "c": [],
                                   "entries": []}
     loads: dict[str, list[Any]] = {"ia": [], "F": [], "T": [], "local": [], "f": [], "entries": []}
@@ -147,10 +147,13 @@ def build_force_sets(forces: Mapping[str, Any], where: str, lookup: MarkerLookup
             F0 = t.array("preload", (6,), [0.0] * 6)
             if "offset" in t:
                 m0 = np.tile(t.array("offset", (6,)), (n, 1))
+                R0 = np.tile(np.eye(3), (n, 1, 1))
             else:
                 ia_a, ib_a = np.array(ia), np.array(ib)
+                # the rest relative rotation: rotations are measured from it (zero at the start)
+                R0 = np.einsum("nci,ncj->nij", ms0.axes[ia_a], ms0.axes[ib_a])
                 mt = relative_axis_measures(ms0, ia_a, ib_a, np.arange(3))[0]
-                mr = relative_rotation_measures(ms0, ia_a, ib_a)[0]
+                mr = relative_rotation_measures(ms0, ia_a, ib_a, R0)[0]
                 m0 = np.concatenate([mt, mr], axis=1)
             n0 = len(bush["ia"])
             bush["ia"] += ia
@@ -159,6 +162,7 @@ def build_force_sets(forces: Mapping[str, Any], where: str, lookup: MarkerLookup
             bush["C"] += [C] * n
             bush["F0"] += [F0] * n
             bush["m0"] += list(m0)
+            bush["R0"] += list(R0)
             bush["entries"].append(Entry(name, slice(n0, n0 + n), labels))
         else:  # gap
             t.check_keys(("type", "a", "b", "normal", "offset_m", "stiffness", "exponent", "damping"))
@@ -179,7 +183,7 @@ def build_force_sets(forces: Mapping[str, Any], where: str, lookup: MarkerLookup
                                     springs["F0"], springs["entries"]))
     if bush["ia"]:
         sets.append(Bushings(bush["ia"], bush["ib"], np.array(bush["K"]), np.array(bush["C"]), np.array(bush["F0"]),
-                             np.array(bush["m0"]), bush["entries"]))
+                             np.array(bush["m0"]), bush["entries"], np.array(bush["R0"])))
     if gaps["ia"]:
         sets.append(Gaps(gaps["ia"], gaps["ib"], gaps["axis"], gaps["sign"], gaps["g0"], gaps["k"], gaps["e"],
                          gaps["c"], gaps["entries"]))
