@@ -29,6 +29,7 @@ import resource
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -100,41 +101,31 @@ def cell_body(per_cell: int, cache: Path | None, coupling: str = "rbe2", patches
 
 def chain_line(cell: Path, n_seats: int, per_cell: int, k_join: float, scenario: str, clamp: str,
                pad: str, patches: str = "1") -> tuple[np.ndarray, int]:
-    """(gauge-point lateral displacement above every seat [m], coordinates) of the chained rail."""
+    """(gauge-point lateral displacement above every seat [m], coordinates) of the chained rail
+    (mbs.track.rail_cells.RailCells: the cells' names, placement and joint bushings)."""
+    from cadfem.errors import InputError
     from mbs.analyses.labtest import fastening_setup
     from mbs.analyses.track_section import STRIP_POINTS, wheel_load
-    from mbs.track.assembly import RailLoad, solve_rail_on_seats
+    from mbs.track.assembly import solve_rail_on_seats
+    from mbs.track.rail_cells import RailCells
     from mbs.track.rail_layout import WHEEL_OFFSET_SEATS
 
-    if n_seats % per_cell:
-        raise SystemExit(f"{n_seats} seats are not a whole number of {per_cell}-seat cells")
-    n_cells = n_seats // per_cell
+    try:
+        chain = RailCells(n_seats, per_cell, SEAT_SPACING_M)
+    except InputError as e:
+        raise SystemExit(str(e)) from e
     setup = fastening_setup(clamp, pad)
-
-    def body(c: int) -> str:  # the first cell is the solver's body "rail"
-        return "rail" if c == 1 else f"rail_{c}"
-
-    def at(s: int) -> tuple[str, int]:  # seat 1..n -> (its cell's body, the seat's index in the cell)
-        return body((s - 1) // per_cell + 1), (s - 1) % per_cell + 1
-
-    length = SEAT_SPACING_M * per_cell
-    bodies = {body(c): {"type": "flexible_ground", "file": str(cell), "position_m": [length * (c - 1), 0.0, 0.0]}
-              for c in range(1, n_cells + 1)}
-    sfx = [f"_{s}" if s else "" for s in face_names(patches)]
-    joins = {f"join_{c}{x}": {"type": "bushing", "a": f"{body(c)}.end_b{x}", "b": f"{body(c + 1)}.end_a{x}",
-                              "stiffness": [k_join] * 6} for c in range(1, n_cells) for x in sfx}
     seats = range(1, n_seats + 1)
-    strips = [[f"{at(s)[0]}.{p}_{at(s)[1]}" for p in STRIP_POINTS] for s in seats]
     mid = (n_seats + 1) // 2
-    loads = []
-    for s in (mid - WHEEL_OFFSET_SEATS, mid + WHEEL_OFFSET_SEATS):
-        w = wheel_load(scenario, s)
-        loads.append(RailLoad(f"{at(s)[0]}.head_{at(s)[1]}", w.force_N, w.torque_Nm))
-    sol = solve_rail_on_seats(cell, [f"{at(s)[0]}.seat_{s}" for s in seats], setup, loads, seat_strips=strips,
-                              extra={"bodies": bodies, "forces": joins})
+    loads = [replace(wheel_load(scenario, s), interface=chain.name(s, "head"))
+             for s in (mid - WHEEL_OFFSET_SEATS, mid + WHEEL_OFFSET_SEATS)]
+    sol = solve_rail_on_seats(cell, [chain.name(s, "seat") for s in seats], setup, loads,
+                              seat_strips=[[chain.name(s, p) for p in STRIP_POINTS] for s in seats],
+                              extra=chain.scenario(cell, patches=face_names(patches), stiffness=k_join),
+                              labels=[f"seat_{s}" for s in seats])
     rec = setup.recipe
     gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m"))
-    line = np.array([sol.point_displacement(f"{at(s)[0]}.head_{at(s)[1]}", gauge)[1] for s in seats])
+    line = np.array([sol.point_displacement(chain.name(s, "head"), gauge)[1] for s in seats])
     return line, sol.system.n_v
 
 

@@ -180,7 +180,8 @@ def test_cell_recipe_adds_the_end_patches(tmp_path):
     assert rc.cell_recipe(rl.LONG_RECIPE, tmp_path) == path  # written once, read back the same
     args = rc.cell_body_args(3, 0.65, "track_strips")
     assert args == ("--interfaces", "track_strips," + ",".join(rc.end_interfaces()), "--length", "1.95")
-    assert rc.cell_body_args(1, 0.6, None)[1].startswith("track,")
+    assert rc.cell_body_args(1, 0.6, "track")[1].startswith("track,end_a_head,")
+    assert rc.DESCRIPTION.endswith(f"{rc.JOINT_STIFFNESS:.0e} N/m, N m/rad")
 
 
 def test_joint_twins_must_face_each_other():

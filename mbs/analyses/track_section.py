@@ -21,6 +21,7 @@ test of the same category, clamp and pad (Tables 19 and 21).
 from __future__ import annotations
 
 import math
+import tomllib
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -77,12 +78,17 @@ def long_rail_body(cache_dir: Path | None = None, extra: tuple[str, ...] = (), s
                    spacing_m: float = SEAT_SPACING_M) -> Path:
     """The rail body of ``seats`` seats at ``spacing_m`` [m] (default the study's 12.6 m, 21 at 0.6 m),
     made once into the body cache; ``extra``: more ``pipeline.py reduce`` arguments."""
-    lo, hi = SEATS_RANGE
-    if not (isinstance(seats, int) and lo <= seats <= hi):
-        raise InputError(f"seats = {seats!r}: give a whole number of rail seats, {lo}..{hi}")
+    check_seats(seats)
     recipe = spacing_recipe(spacing_m, cache_dir)
     cut = () if seats == N_SEATS else ("--length", f"{seats * spacing_m:.10g}")
     return rail_body(recipe, cache_dir, (*extra, *cut))
+
+
+def check_seats(seats: Any) -> None:
+    """A section's number of rail seats: a whole number in SEATS_RANGE."""
+    lo, hi = SEATS_RANGE
+    if not (isinstance(seats, int) and lo <= seats <= hi):
+        raise InputError(f"seats = {seats!r}: give a whole number of rail seats, {lo}..{hi}")
 
 
 def track_support(recipe: Any) -> str:
@@ -157,14 +163,13 @@ def cell_track_body(setup: Any, per_cell: int, body_cache: Path | None = None, s
                     spacing_m: float = SEAT_SPACING_M) -> tuple[str, RailCells, Path, np.ndarray]:
     """(seat support, the cells, the cell body file, x of all seats [m]) of a section built from
     cells of ``per_cell`` seats (mbs/track/rail_cells.py), the cell made once into the body cache."""
-    lo, hi = SEATS_RANGE
-    if not (isinstance(seats, int) and lo <= seats <= hi):
-        raise InputError(f"seats = {seats!r}: give a whole number of rail seats, {lo}..{hi}")
+    check_seats(seats)
     support = track_support(setup.recipe)
     cells = RailCells(seats, per_cell, spacing_m)
-    recipe = cell_recipe(spacing_recipe(spacing_m, body_cache), body_cache)
-    body = rail_body(recipe, body_cache, cell_body_args(per_cell, spacing_m,
-                                                        STRIP_BODY_ARGS[1] if support == "strips" else None))
+    layout = spacing_recipe(spacing_m, body_cache)
+    # the layout's interfaces: the foot strips, or the recipe's default set (rbe2 seats)
+    itf = STRIP_BODY_ARGS[1] if support == "strips" else tomllib.loads(layout.read_text())["interfaces"]["default"]
+    body = rail_body(cell_recipe(layout, body_cache), body_cache, cell_body_args(per_cell, spacing_m, itf))
     pts = interface_points(body)
     check_joint_twins(pts, cells.cell_length_m, str(body))
     missing = [f"head_{j}" for j in range(1, per_cell + 1) if f"head_{j}" not in pts]

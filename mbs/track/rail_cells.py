@@ -38,7 +38,7 @@ JOINT_PATCHES: tuple[tuple[str, tuple[float, float]], ...] = (
 JOINT_STIFFNESS = 1.0e10
 #: the cells' end sections: the cell's first (x = 0) and last (x = P s) section
 ENDS = (("end_a", "min"), ("end_b", "max"))
-DESCRIPTION = "rbe3 head / web / foot patches of the end sections, bushings of 1e10 N/m, N m/rad"
+DESCRIPTION = f"rbe3 head / web / foot patches of the end sections, bushings of {JOINT_STIFFNESS:.0e} N/m, N m/rad"
 
 
 def end_sections() -> str:
@@ -69,10 +69,10 @@ def cell_recipe(layout_recipe: Path, folder: Path | None = None) -> Path:
     return write_recipe(text, f"{Path(layout_recipe).stem}_cell.toml", folder)
 
 
-def cell_body_args(per_cell: int, spacing_m: float, interface_set: str | None) -> tuple[str, ...]:
-    """``pipeline.py reduce`` arguments of a cell: its interfaces (the layout's set plus the end
-    sections; ``interface_set`` None: the recipe's default set) and its length P s."""
-    sets = ",".join([*([interface_set] if interface_set else ["track"]), *end_interfaces()])
+def cell_body_args(per_cell: int, spacing_m: float, interface_set: str) -> tuple[str, ...]:
+    """``pipeline.py reduce`` arguments of a cell: its interfaces (the layout's set ``interface_set``
+    plus the end sections) and its length P s."""
+    sets = ",".join([interface_set, *end_interfaces()])
     return ("--interfaces", sets, "--length", f"{per_cell * spacing_m:.10g}")
 
 
@@ -123,10 +123,15 @@ class RailCells:
             raise InputError(f"a cell has {x.size} seats, expected {self.per_cell}")
         return (np.arange(self.n_cells)[:, None] * self.cell_length_m + x[None, :]).ravel()
 
-    def scenario(self, cell_file: Path, A: np.ndarray | None = None, foot: np.ndarray | None = None) -> dict[str, Any]:
+    def scenario(self, cell_file: Path, A: np.ndarray | None = None, foot: np.ndarray | None = None,
+                 patches: Sequence[str] = tuple(p for p, _ in JOINT_PATCHES),
+                 stiffness: float = JOINT_STIFFNESS) -> dict[str, Any]:
         """The ``extra`` tables of solve_rail_on_seats: every cell body (the first, ``rail``, too: it
         replaces the default one) and the joint bushings. A (3, 3): the rail's axes on its seats
-        (cant: turned about ``foot``, the foot centre (3,) in the cell frame [m]); None: upright."""
+        (cant: turned about ``foot``, the foot centre (3,) in the cell frame [m]); None: upright.
+        patches: the suffixes p of the end interfaces ``end_a_p`` / ``end_b_p`` joined pairwise (""
+        for whole-section interfaces ``end_a`` / ``end_b``, bench/rail_segments.py); stiffness of
+        the joint bushings [N/m, N m/rad] on every axis."""
         from mbs.track.sleepers import rail_placement
 
         A = np.eye(3) if A is None else np.asarray(A, dtype=np.float64)
@@ -134,9 +139,10 @@ class RailCells:
         bodies = {self.body(c): rail_placement(cell_file, A, foot + np.array([(c - 1) * self.cell_length_m, 0.0, 0.0]),
                                                foot)
                   for c in range(1, self.n_cells + 1)}
-        forces = {f"joint_{c}_{patch}": {"type": "bushing", "a": f"{self.body(c)}.end_b_{patch}",
-                                         "b": f"{self.body(c + 1)}.end_a_{patch}", "stiffness": [JOINT_STIFFNESS] * 6}
-                  for c in range(1, self.n_cells) for patch, _ in JOINT_PATCHES}
+        sfx = [f"_{p}" if p else "" for p in patches]
+        forces = {f"joint_{c}{x}": {"type": "bushing", "a": f"{self.body(c)}.end_b{x}",
+                                    "b": f"{self.body(c + 1)}.end_a{x}", "stiffness": [float(stiffness)] * 6}
+                  for c in range(1, self.n_cells) for x in sfx}
         return {"bodies": bodies, "forces": forces}
 
 
