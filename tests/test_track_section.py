@@ -603,6 +603,8 @@ def test_rail_from_cells_matches_the_one_body(short_track_body):
         assert out["loads"]["wheel_x_m"] == one["loads"]["wheel_x_m"]
         assert out["rail_head_lateral_mm"] == pytest.approx(one["rail_head_lateral_mm"], rel=rel), per_cell
         assert np.abs(line - ref).max() <= line_tol, (per_cell, line - ref)
+        if per_cell == 1:  # rbe3 joints tie only the patches' mean motions: the chain is the softer one
+            assert out["rail_head_lateral_mm"] > one["rail_head_lateral_mm"]
         # symmetric: the joint bushings' rotation measure changes sign exactly when a and b swap
         # (mbs.forces.base.relative_rotation_measures; a one-sided one made this chain 0.16 % lopsided)
         assert line == pytest.approx(line[::-1], abs=1e-5)
