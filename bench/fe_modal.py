@@ -30,7 +30,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from cadfem.fe import linsolve, modal
+from cadfem import linsolve
+from cadfem.fe import modal
 from cadfem.fe.assembly import assemble
 from cadfem.fe.material import IsotropicMaterial
 from cadfem.fe.modal import default_shift, solve_modes

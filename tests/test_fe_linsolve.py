@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
+from cadfem import linsolve
 from cadfem.errors import InputError, SolverError
-from cadfem.fe import linsolve
 from cadfem.fe.assembly import assemble
-from cadfem.fe.linsolve import BACKENDS, available_backends, factorize, resolve_backend
 from cadfem.fe.material import IsotropicMaterial
+from cadfem.linsolve import BACKENDS, available_backends, factorize, resolve_backend
 from cadfem.mesh.structured import box_mesh
 
 STEEL = IsotropicMaterial(E=210e9, nu=0.3, rho=7850.0)

@@ -23,11 +23,11 @@ from scipy.optimize import brentq
 
 from cadfem.errors import InputError
 from cadfem.fe.assembly import assemble
-from cadfem.fe.linsolve import available_backends
 from cadfem.fe.material import IsotropicMaterial
 from cadfem.fe.modal import default_shift, solve_modes
 from cadfem.fe.modes import MODE_KINDS, SHARE_KINDS, classify_modes, lumped_masses
 from cadfem.fe.rigid import rigid_body_modes, rigid_fraction
+from cadfem.linsolve import available_backends
 from cadfem.mesh.model import HexMesh
 from cadfem.mesh.structured import box_mesh
 

@@ -61,3 +61,27 @@ def test_stressed_or_preloaded_bushings_are_left_to_finite_differences(tmp_path:
     q0, _ = s.initial_state()
     q1 = s.retract(q0, np.full(s.n_v, 1e-3))
     assert static_tangent(s, q1) is None  # away from the unstressed state
+
+
+def test_sparse_tangents_are_the_dense_ones(tmp_path: Path) -> None:
+    """The CSR forms (long chains of bodies, mbs/integrate/tangent_solve.py) hold the same numbers:
+    the analytic tangent, and the finite-difference K and C (the same columns, only the rows each
+    column reaches stored)."""
+    import scipy.sparse as sp
+
+    system = _blocks(tmp_path, damping=[1e3, 2e3, 3e3, 10.0, 20.0, 30.0])
+    q0, _ = system.initial_state()
+    K, Ks = static_tangent(system, q0), static_tangent(system, q0, sparse=True)
+    assert sp.issparse(Ks) and np.abs(Ks.toarray() - K).max() <= 1e-12 * np.abs(K).max()
+    v = np.linspace(-0.1, 0.2, system.n_v)
+    q1 = system.retract(q0, np.full(system.n_v, 1e-3))
+    jac = TangentJacobian(system)
+
+    def res(qq, vv):
+        return -system.forces(0.0, qq, vv)
+
+    Kd, Cd = jac(res, q1, v)
+    Kq, Cq = jac(res, q1, v, sparse=True)
+    assert sp.issparse(Kq) and sp.issparse(Cq)
+    assert np.array_equal(Kq.toarray(), Kd) and np.array_equal(Cq.toarray(), Cd)
+    assert np.abs(Cd).max() > 0.0  # the damping is seen

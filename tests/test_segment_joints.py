@@ -43,8 +43,9 @@ def _bar(path: Path, x0: float, length: float, n_el: int, ends: dict[str, tuple[
     return path
 
 
-def _compliance(bodies: dict[str, Path], welds: list[tuple[str, str]], tip: str) -> float:
-    """f.u of the tip load [m N] with bodies[0].root clamped to the ground and the welds fixed joints."""
+def _compliance(bodies: dict[str, Path], welds: list[tuple[str, str]], tip: str, sparse: bool = False) -> float:
+    """f.u of the tip load [m N] with bodies[0].root clamped to the ground and the welds fixed joints
+    (``sparse``: the sparse Newton matrix of the static solver)."""
     first = next(iter(bodies))
     data = {
         "scenario": {"name": "segment_joints"},
@@ -57,7 +58,7 @@ def _compliance(bodies: dict[str, Path], welds: list[tuple[str, str]], tip: str)
     }
     system = scenario_from_dict(data, Path.cwd(), "segment_joints").system
     q0, v0 = system.initial_state()
-    res = static_equilibrium(system, 0.0, q0, load_steps=1, tol=1e-12)
+    res = static_equilibrium(system, 0.0, q0, load_steps=1, tol=1e-12, sparse=sparse)
     k = system.marker_index[tip]
     m0, m1 = system.marker_states(q0, v0), system.marker_states(res.q, v0)
     du = m1.pos[k] - m0.pos[k]
@@ -75,6 +76,7 @@ def compliances(tmp_path_factory: pytest.TempPathFactory) -> dict[str, float]:
         a = _bar(d / f"a_{kind}.fbody.h5", 0.0, 0.3, 3, {"root": ("x0", "rbe2"), "cut": ("x1", kind)})
         b = _bar(d / f"b_{kind}.fbody.h5", 0.3, 0.3, 3, {"cut": ("x0", kind), "tip": ("x1", "rbe3")})
         out[kind] = _compliance({"a": a, "b": b}, [("a.cut", "b.cut")], "b.tip")
+    out["rbe3_sparse"] = _compliance({"a": a, "b": b}, [("a.cut", "b.cut")], "b.tip", sparse=True)
     return out
 
 
@@ -93,3 +95,9 @@ def test_welds_are_close_to_the_one_body(compliances: dict[str, float]) -> None:
     c = compliances
     for kind in ("rbe2", "rbe3"):
         assert abs(c[kind] / c["one"] - 1.0) < 0.05, c
+
+
+def test_sparse_newton_matrix_gives_the_same_weld(compliances: dict[str, float]) -> None:
+    """The joints' Lagrange multipliers in a sparse Newton matrix (the static solver's path for long
+    chains, mbs/integrate/tangent_solve.py): the same equilibrium as the dense one."""
+    assert compliances["rbe3_sparse"] == pytest.approx(compliances["rbe3"], rel=1e-9)

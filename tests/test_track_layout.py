@@ -103,6 +103,9 @@ def test_wheelbase_option():
     (["--scenario", "typical-C", "--wheelbase-mm", "200"], "range 500..10000"),
     (["--scenario", "typical-C", "--seats", "7.5"], "whole number"),
     (["--scenario", "typical-C", "--seat-spacing-mm", "300"], "range 400..1000"),
+    (["--scenario", "typical-C", "--seats", "100"], "range 5..61 (up to 2500 with cells: --cells P)"),
+    (["--scenario", "typical-C", "--seats", "3000", "--cells", "1"], "range 5..2500"),
+    (["--scenario", "prudhomme", "--seats", "100", "--cells", "1"], "range 5..61"),
 ])
 def test_cli_refuses_bad_layouts_before_any_work(tmp_path, capsys, argv, message):
     import pipeline

@@ -612,3 +612,21 @@ def test_rail_from_cells_matches_the_one_body(short_track_body):
         assert set(ef) == set(ef1) and set(ef["clamp_toes_N"]) == set(ef1["clamp_toes_N"])
     with pytest.raises(InputError, match="no body file"):
         run_track_section("typical-C", "skl21", "zw700", cells=1, body_file=short_track_body, **kw)
+
+
+def test_rail_from_cells_sparse_statics_are_the_dense_ones(short_track_body, monkeypatch):
+    """The sparse tangents that long chains of cells use (from SPARSE_FROM coordinates,
+    mbs/integrate/tangent_solve.py) forced on the 7-cell chain: the same equilibrium as the dense
+    ones (only the factorization differs; the residual test is the same)."""
+    from mbs.analyses.track_section import run_track_section
+    from mbs.integrate import tangent_solve
+
+    kw = {"lateral_stiffness_N_per_m": LUMPED, "seats": 7, "body_cache": short_track_body.parent, "cells": 1}
+    monkeypatch.setattr(tangent_solve, "SPARSE_FROM", 10**9)
+    dense = run_track_section("typical-C", "skl21", "zw700", **kw)
+    monkeypatch.setattr(tangent_solve, "SPARSE_FROM", 0)
+    sparse = run_track_section("typical-C", "skl21", "zw700", **kw)
+    a, b = (np.array(r["displacement_line"]["rail_head_lateral_mm"]) for r in (dense, sparse))
+    assert np.abs(a - b).max() <= 1e-7  # mm: both converged to tol 1e-9 of the load scale
+    assert sparse["loaded_seat"]["rail_rotation_deg"] == pytest.approx(dense["loaded_seat"]["rail_rotation_deg"],
+                                                                       rel=1e-6)

@@ -2,7 +2,7 @@
 
 ARPACK's generalized shift-invert mode (``scipy.sparse.linalg.eigsh``, ``sigma``) iterates with
 OP = (K - sigma M)^-1 M; OP^-1 is applied through ONE factorization of K - sigma M made by
-:func:`cadfem.fe.linsolve.factorize`. The converged Ritz vectors are then refined by one
+:func:`cadfem.linsolve.factorize`. The converged Ritz vectors are then refined by one
 Rayleigh-Ritz step on the subspace they span (a dense m x m problem), which makes the mode
 shapes M-orthonormal to round-off, also inside clusters of repeated eigenvalues (rigid-body
 modes, the two bending modes of a square bar).
@@ -34,7 +34,7 @@ from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, LinearOperator
 
 from cadfem.errors import InputError, SolverError
 from cadfem.fe.constraints import Condensed, eliminate
-from cadfem.fe.linsolve import factorize
+from cadfem.linsolve import factorize
 
 try:  # optional: single-threaded BLAS inside the Lanczos loop (see _blas_single_thread)
     from threadpoolctl import threadpool_limits
@@ -58,7 +58,7 @@ class ModalResult:
         eigenvalue error relative to the shift (how far the mode is from omega^2 = 0 on the
         scale that separates it from the elastic spectrum).
     shift : the shift sigma used [rad^2/s^2]
-    backend : the factorization backend used (``cadfem.fe.linsolve.BACKENDS``)
+    backend : the factorization backend used (``cadfem.linsolve.BACKENDS``)
     nnz_factor : stored entries of the factor, or None where the backend does not report it
     """
 
@@ -130,7 +130,7 @@ def solve_modes(
     M : (n_dof, n_dof) symmetric positive definite mass [kg], sparse
     n_modes : number of modes m
     shift : sigma [rad^2/s^2]; default ``default_shift(K, M)`` (small, negative: free-free safe)
-    backend : factorization backend of K - sigma M (``cadfem.fe.linsolve``)
+    backend : factorization backend of K - sigma M (``cadfem.linsolve``)
     tol : ARPACK relative accuracy of the Ritz values (0: machine precision)
     fixed_dofs : (k,) dof indices held at zero, eliminated by
         ``cadfem.fe.constraints.eliminate``; phi is returned full-length (zeros there)

@@ -342,7 +342,7 @@ class NewtonOptions:
     max_augmentations : contact state updates per step (augmented-Lagrange multipliers,
         friction, obstacle supports; 0: pure penalty)
     backtracks : halvings of a Newton step that did not reduce the residual (0: none)
-    backend : sparse factorization backend (cadfem.fe.linsolve)
+    backend : sparse factorization backend (cadfem.linsolve)
     """
 
     rtol: float = 1e-8
@@ -457,7 +457,7 @@ def solve_static_nonlinear(
     Returns NonlinearResult. Raises NewtonError (a SolverError) when the step has been cut
     below ``options.min_step``; the message gives the load reached and the last failure.
     """
-    from cadfem.fe.linsolve import factorize
+    from cadfem.linsolve import factorize
 
     n = model.n_dof
     pd = np.asarray(prescribed_dofs, dtype=np.int64).ravel()

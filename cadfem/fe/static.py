@@ -23,7 +23,7 @@ import scipy.sparse as sp
 
 from cadfem.errors import InputError, SolverError
 from cadfem.fe.constraints import face_patch, free_dofs_of
-from cadfem.fe.linsolve import factorize
+from cadfem.linsolve import factorize
 from cadfem.mesh.model import HexMesh
 
 #: condition estimate above which a system counts as singular (fewer than ~3 digits left)
@@ -73,7 +73,7 @@ def solve_static(
     fixed_dofs : dofs held at zero displacement
     prescribed : {dof: displacement [m]} for non-zero prescribed displacements (applied to
         every load case); a dof may not be both fixed and prescribed
-    backend : factorization backend of cadfem.fe.linsolve (``"auto"``, ``"cholmod"``,
+    backend : factorization backend of cadfem.linsolve (``"auto"``, ``"cholmod"``,
         ``"pardiso"``, ``"superlu"``)
 
     Returns u with the shape of f [m]; u equals the prescribed values at constrained dofs.

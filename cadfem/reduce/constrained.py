@@ -46,7 +46,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, LinearOperator, eigsh
 
 from cadfem.errors import SolverError
-from cadfem.fe.linsolve import factorize
+from cadfem.linsolve import factorize
 
 #: shift-invert residual (ConstrainedSolver.residuals) at which a block-Krylov Ritz pair is converged
 BLOCK_TOL = 1e-5

@@ -171,7 +171,7 @@ def craig_bampton(
     residual_vectors : add the static responses of the interior to the inertia loads of the
         constraint modes (modal truncation augmentation, docs/reduction.md), made M-orthogonal to
         the kept modes and diagonalized; one more coordinate per boundary DOF at most
-    backend : sparse factorization backend (cadfem.fe.linsolve)
+    backend : sparse factorization backend (cadfem.linsolve)
     origin : (3,) frame origin of the rigid motions in ``rigid`` [m]
 
     Raises InputError for bad arguments, SolverError when the interfaces do not hold the body.

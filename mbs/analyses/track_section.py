@@ -3,7 +3,8 @@ fastening model of the lab test at every seat (rigid sleepers), two wheel loads.
 ``seats`` (5..61) and ``seat_spacing_m`` (0.4..1.0 m) make the rail body of that layout once
 (:func:`long_rail_body`; memory to make it about 0.9 GB per metre of rail with the foot strips).
 ``cells = P`` builds the rail from cells of P seats joined at their end sections instead
-(mbs/track/rail_cells.py: the memory of one P-seat cell, within 0.4 % of the one body).
+(mbs/track/rail_cells.py: the memory of one P-seat cell, within 0.4 % of the one body), for up to
+CELL_SEATS_MAX seats (kilometres: the statics go sparse, mbs/integrate/tangent_solve.py).
 
 Each wheel load is the wheel-rail contact force of the study's vehicle runs (Table 18: typical
 cases of EN 13481-1; Table 20: EN 13481-2 limits for ballasted track): L lateral (outwards, +y),
@@ -54,6 +55,7 @@ from mbs.track.rail_cells import (
 )
 from mbs.track.rail_layout import (
     BOGIE_WHEELBASE_M,
+    CELL_SEATS_MAX,
     N_SEATS,
     SEAT_SPACING_M,
     SEATS_RANGE,
@@ -84,11 +86,20 @@ def long_rail_body(cache_dir: Path | None = None, extra: tuple[str, ...] = (), s
     return rail_body(recipe, cache_dir, (*extra, *cut))
 
 
-def check_seats(seats: Any) -> None:
-    """A section's number of rail seats: a whole number in SEATS_RANGE."""
-    lo, hi = SEATS_RANGE
+def seats_range(cells: bool = False) -> tuple[int, int]:
+    """The accepted numbers of rail seats: of one rail body (SEATS_RANGE), or of a rail of cells
+    (up to CELL_SEATS_MAX)."""
+    return (SEATS_RANGE[0], CELL_SEATS_MAX) if cells else SEATS_RANGE
+
+
+def check_seats(seats: Any, cells: bool = False) -> None:
+    """A section's number of rail seats: a whole number in :func:`seats_range`; more than one body
+    takes is refused with the hint to build the rail from cells."""
+    lo, hi = seats_range(cells)
     if not (isinstance(seats, int) and lo <= seats <= hi):
-        raise InputError(f"seats = {seats!r}: give a whole number of rail seats, {lo}..{hi}")
+        more = (f" (up to {CELL_SEATS_MAX} with cells: --cells P)"
+                if not cells and isinstance(seats, int) and hi < seats <= CELL_SEATS_MAX else "")
+        raise InputError(f"seats = {seats!r}: give a whole number of rail seats, {lo}..{hi}{more}")
 
 
 def track_support(recipe: Any) -> str:
@@ -163,7 +174,7 @@ def cell_track_body(setup: Any, per_cell: int, body_cache: Path | None = None, s
                     spacing_m: float = SEAT_SPACING_M) -> tuple[str, RailCells, Path, np.ndarray]:
     """(seat support, the cells, the cell body file, x of all seats [m]) of a section built from
     cells of ``per_cell`` seats (mbs/track/rail_cells.py), the cell made once into the body cache."""
-    check_seats(seats)
+    check_seats(seats, cells=True)
     support = track_support(setup.recipe)
     cells = RailCells(seats, per_cell, spacing_m)
     layout = spacing_recipe(spacing_m, body_cache)
@@ -264,6 +275,7 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
         "rail_cells": None if cells is None else {"seats_per_cell": chain.per_cell, "cells": chain.n_cells,
                                                   "cell_length_m": chain.cell_length_m, "joints": CELL_JOINTS},
         "newton_iterations": sol.iterations,
+        "coordinates": sol.system.n_v,
     }
 
 
@@ -294,10 +306,18 @@ def lab_vs_track(scenario: str, clamp: str, pad: str, **options: Any) -> dict[st
     return compare_with_lab(run_track_section(scenario, clamp, pad, **options), **options)
 
 
-def layout_options(params: dict[str, Any]) -> dict[str, Any]:
+def layout_options(params: dict[str, Any], cells: bool = False) -> dict[str, Any]:
     """``seats`` and ``seat_spacing_m`` of :func:`run_track_section` from the CLI / sweep values
-    ``seats`` (a whole number) and ``seat-spacing-mm`` (strings as typed; absent: the study's)."""
-    n = number_option(params, "seats", *SEATS_RANGE)
+    ``seats`` (a whole number) and ``seat-spacing-mm`` (strings as typed; absent: the study's);
+    ``cells``: the rail is built from cells (more seats accepted, :func:`seats_range`)."""
+    try:
+        n = number_option(params, "seats", *seats_range(cells))
+    except InputError as exc:
+        try:  # a number that only a rail of cells takes: say so
+            number_option(params, "seats", *seats_range(True))
+        except InputError:
+            raise exc from None
+        raise InputError(f"{exc} (up to {CELL_SEATS_MAX} with cells: --cells P)") from None
     if n is not None and n != int(n):
         raise InputError(f"seats = {params['seats']!r} must be a whole number of rail seats")
     sp = number_option(params, "seat-spacing-mm", SPACING_RANGE_M[0] * 1e3, SPACING_RANGE_M[1] * 1e3)
@@ -333,8 +353,8 @@ def sweep_case(params: dict[str, str]) -> dict[str, float]:
     cant = number_option(params, "rail-cant", 0.0, CANT_RANGE[1])
     out = run_track_section(str(params["scenario"]), str(params["clamp"]), str(params["pad"]),
                             **fastening_options(params), cant_1_in=0.0 if cant is None else cant,
-                            recipe=fastening_recipe(params), **layout_options(params), **wheelbase_option(params),
-                            **cells_option(params))
+                            recipe=fastening_recipe(params), **layout_options(params, cells=bool(params.get("cells"))),
+                            **wheelbase_option(params), **cells_option(params))
     return {"rail_head_lateral_mm": out["rail_head_lateral_mm"], "rail_head_lateral_at_m": out["rail_head_lateral_at_m"],
             "rail_foot_lateral_mm": out["loaded_seat"]["rail_foot_lateral_mm"],
             "rail_rotation_deg": out["loaded_seat"]["rail_rotation_deg"]}

@@ -22,11 +22,13 @@ from mbs.cli.recipe_args import add_set_arg
 
 NAME = "track-section"
 HELP = ("12.6 m rail on 21 fastenings under two wheel loads (scenarios of Tables 18/20; other layouts with --seats, "
-        "--seat-spacing-mm), or the Prud'homme case on sleepers: writes track-section-*.json")
+        "--seat-spacing-mm; kilometres of rail from cells with --cells), or the Prud'homme case on sleepers: "
+        "writes track-section-*.json")
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
+    from mbs.track.rail_layout import CELL_SEATS_MAX, SEATS_RANGE
 
     parser.add_argument("--scenario", required=True, metavar="NAME",
                         help="track scenario: " + ", ".join(TRACK_CONTACT_FORCES) + "; or prudhomme (the rail on "
@@ -45,8 +47,10 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                              "track_sleepers.toml [sleeper] rail_cant_1_in (40, as on B 70 seats), the long rail "
                              "sections 0 (the study's 5.7 states none)")
     parser.add_argument("--seats", default=None, metavar="N",
-                        help="number of rail seats (sleepers) (5-61; default 21, the study's 12.6 m); "
-                             "another layout makes its rail body once (about 0.9 GB of memory per metre of rail)")
+                        help=f"number of rail seats (sleepers) ({SEATS_RANGE[0]}-{SEATS_RANGE[1]}, up to "
+                             f"{CELL_SEATS_MAX} with --cells; default 21, the "
+                             "study's 12.6 m); another layout makes its rail body once (about 0.9 GB of memory per "
+                             "metre of rail), a rail of cells only its cell (then about 3 MB per seat)")
     parser.add_argument("--seat-spacing-mm", dest="seat_spacing", default=None, metavar="S",
                         help="rail seat (sleeper) spacing [mm] (400-1000; default 600)")
     parser.add_argument("--wheelbase-mm", dest="wheelbase", default=None, metavar="W",
@@ -55,8 +59,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                              "prudhomme: --set sleepers.prudhomme.wheelbase_m=...")
     parser.add_argument("--cells", default=None, metavar="P",
                         help="long rail sections: build the rail from cells of P seats (a divisor of --seats) "
-                             "joined at their end sections, each made once (the memory of P seats) instead of "
-                             "one body of the whole rail (docs/fastening.md, 'Rail from cells')")
+                             "joined at their end sections, the cell made once (the memory of P seats) instead of "
+                             f"one body of the whole rail; up to {CELL_SEATS_MAX} seats, "
+                             f"{CELL_SEATS_MAX * 0.6e-3:g} km at 600 mm (docs/fastening.md, 'Rail from cells')")
     parser.add_argument("--clamp", required=True, metavar="NAME", help="tension clamp: skl14, skl21, skl28")
     parser.add_argument("--pad", required=True, metavar="NAME", help="rail pad: zw687, zw700, zw1000, or a measured "
                         "curve FILE.csv (columns deflection_mm, force_kN; docs/fastening.md)")
@@ -93,7 +98,7 @@ def handler(args: argparse.Namespace) -> int:
     sets = set_options(args.set, ("fastening", "sleepers"))
     kw["recipe"] = fastening_recipe(sets)
     layout = layout_options({k: v for k, v in (("seats", args.seats), ("seat-spacing-mm", args.seat_spacing))
-                             if v is not None})
+                             if v is not None}, cells=args.cells is not None and args.scenario != "prudhomme")
     if args.scenario == "prudhomme":
         if args.wheelbase is not None:
             raise InputError("--wheelbase-mm applies to the long rail sections; the Prud'homme wheelbase is "

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import ClassVar
 
 import numpy as np
+import scipy.sparse as sp
 
 from mbs.bodies.markers import MarkerStates
 from mbs.forces import kernels
@@ -78,12 +79,12 @@ class Bushings(ForceSet):
         f = self._force(m, mdot, load_factor)
         return kernels.scatter_forces(f, ga, gb, ms.cols, self.ia, self.ib, n_v, -1.0)
 
-    def tangent(self, ms: MarkerStates, n_v: int) -> np.ndarray:
+    def tangent(self, ms: MarkerStates, n_v: int, sparse: bool = False) -> np.ndarray | sp.csr_matrix:
         """(n_v, n_v) the stiffness part of -dQ/dv, sum G^T K G (G = dm/dv on both markers' columns;
         the curvature of the measures times the forces is left out, so it is exact where the
-        bushings carry no force, e.g. unstressed at the start)."""
+        bushings carry no force, e.g. unstressed at the start); ``sparse``: a CSR matrix."""
         _, ga, gb = self.measures(ms)
-        return block_tangent(ms.cols, self.ia, self.ib, ga, gb, self.K, n_v)
+        return block_tangent(ms.cols, self.ia, self.ib, ga, gb, self.K, n_v, sparse)
 
     def outputs(self, t: float, ms: MarkerStates, v: np.ndarray) -> dict[str, np.ndarray]:
         m, ga, gb = self.measures(ms)

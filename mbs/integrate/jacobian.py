@@ -4,7 +4,8 @@
 ``r(q, v) = M(q) v_dot - Q(t, q, v) + G(q)^T lambda`` at fixed v_dot and lambda. Columns whose
 bodies touch disjoint sets of residual rows (no common neighbour in the body coupling graph of
 force elements and joints) are perturbed together: one residual evaluation per colour instead
-of one per column.
+of one per column. ``sparse=True`` returns K and C as CSR matrices with only the rows each column
+can reach stored (long chains of bodies).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from mbs.forces.tangent import BlockSum, Matrix
 from mbs.system.system import System
 
 _SQRT_EPS = float(np.sqrt(np.finfo(float).eps))
@@ -39,10 +41,11 @@ def column_colours(system: System) -> list[np.ndarray]:
 def _row_masks(system: System) -> list[np.ndarray]:
     """For each body, the residual rows (v indices) its coordinates can change."""
     adj = system.body_adjacency()
-    out = []
-    for b in range(len(system.body_names)):
-        out.append(np.nonzero(np.isin(system.v_body, list(adj[b])))[0])
-    return out
+    nb = len(system.body_names)
+    order = np.argsort(system.v_body, kind="stable")
+    ends = np.cumsum(np.bincount(system.v_body, minlength=nb))
+    own = np.split(order, ends[:-1])  # each body's own velocity indices, ascending
+    return [np.sort(np.concatenate([own[a] for a in adj[b]])) for b in range(nb)]
 
 
 class TangentJacobian:
@@ -56,9 +59,9 @@ class TangentJacobian:
 
     def __call__(self, residual: Callable[[np.ndarray, np.ndarray], np.ndarray], q: np.ndarray, v: np.ndarray,
                  central: bool = False, r0: np.ndarray | None = None,
-                 velocity: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+                 velocity: bool = True, sparse: bool = False) -> tuple[Matrix, Matrix | None]:
         """K (n_v, n_v), C (n_v, n_v) of ``residual(q, v)`` at (q, v); ``velocity=False`` skips C
-        (None: statics, half the evaluations)."""
+        (None: statics, half the evaluations); ``sparse``: CSR matrices."""
         sysm = self.system
         n = sysm.n_v
         scale = sysm.fd_scale(q)
@@ -67,8 +70,8 @@ class TangentJacobian:
         if not central and r0 is None:
             r0 = residual(q, v)
             self.n_evaluations += 1
-        K = np.zeros((n, n))
-        C = np.zeros((n, n)) if velocity else None
+        K = BlockSum(n, sparse)
+        C = BlockSum(n, sparse) if velocity else None
         parts = (("q", K, eps_q), ("v", C, eps_v)) if velocity else (("q", K, eps_q),)
         for cols in self.colours:
             for which, out, eps in parts:
@@ -84,5 +87,5 @@ class TangentJacobian:
                 diff = (rp - rm) / (2.0 if central else 1.0)
                 for j in cols:
                     rows = self.rows[int(sysm.v_body[j])]
-                    out[rows, j] = diff[rows] / eps[j]
-        return K, C
+                    out.column(rows, j, diff[rows] / eps[j])
+        return K.result(), None if C is None else C.result()

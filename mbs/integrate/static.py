@@ -4,6 +4,8 @@ Solves ``Q(t, q, 0; s) = G(q)^T lambda``, ``Phi(q, t) = 0`` for load factors s =
 (gravity, preloads and applied loads scaled by s; restoring forces unscaled), each from the
 previous solution, with the tangent stiffness by finite differences
 (mbs.integrate.jacobian). A stage that does not converge is split in two (up to 8 times).
+From ``SPARSE_FROM`` coordinates (mbs/integrate/tangent_solve.py) the tangent and the Newton
+matrix are sparse and factored by the sparse backends of cadfem.linsolve.
 """
 
 from __future__ import annotations
@@ -13,9 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 
 from cadfem.errors import SolverError
+from cadfem.linsolve import factorize
 from mbs.integrate.jacobian import TangentJacobian
+from mbs.integrate.tangent_solve import DENSE_FALLBACK_MAX, sparse_wanted
 from mbs.system.system import System
 
 
@@ -38,10 +43,24 @@ def _free_motion(system: System, A: np.ndarray) -> str:
     return ", ".join(vn[i] for i in idx if abs(null[i]) > 1e-3 * np.abs(null).max())
 
 
-def _solve(system: System, A: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+def _solve(system: System, A: np.ndarray | sp.csr_matrix, rhs: np.ndarray) -> np.ndarray:
     """Newton step A dx = -rhs; a singular A is solved in the least-squares sense when the load
     has no component along its null space (a free motion that nothing pushes, like the spin of
-    a body hanging from a point spring), else it is an error naming the free coordinates."""
+    a body hanging from a point spring), else it is an error naming the free coordinates. A
+    sparse A is factored sparse (LU); where that fails it is solved dense up to
+    DENSE_FALLBACK_MAX coordinates."""
+    if sp.issparse(A):
+        try:
+            dx = factorize(A, symmetric=False).solve(-rhs)
+            if np.linalg.norm(A @ dx + rhs) <= 1e-8 * max(np.linalg.norm(rhs), 1e-300):
+                return dx
+        except SolverError:
+            pass
+        if A.shape[0] > DENSE_FALLBACK_MAX:
+            raise SolverError(f"static equilibrium: the sparse Newton matrix of {A.shape[0]} unknowns is singular "
+                              f"(a motion that no spring or joint holds); no dense fallback above "
+                              f"{DENSE_FALLBACK_MAX}")
+        A = A.toarray()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sla.LinAlgWarning)
         lu, piv = sla.lu_factor(A, check_finite=False)
@@ -59,9 +78,12 @@ def _solve(system: System, A: np.ndarray, rhs: np.ndarray) -> np.ndarray:
 
 
 def static_equilibrium(system: System, t: float, q: np.ndarray, *, load_steps: int = 5, tol: float = 1e-9,
-                       max_iterations: int = 30, lam: np.ndarray | None = None) -> StaticResult:
-    """Static equilibrium from the configuration q; raises SolverError when it fails."""
+                       max_iterations: int = 30, lam: np.ndarray | None = None,
+                       sparse: bool | None = None) -> StaticResult:
+    """Static equilibrium from the configuration q; raises SolverError when it fails.
+    ``sparse``: sparse tangents (default from SPARSE_FROM coordinates)."""
     n, nc = system.n_v, system.n_c
+    sparse = sparse_wanted(n) if sparse is None else sparse
     v0 = np.zeros(n)
     lam = np.zeros(nc) if lam is None else lam.copy()
     jac = TangentJacobian(system)
@@ -76,7 +98,7 @@ def static_equilibrium(system: System, t: float, q: np.ndarray, *, load_steps: i
         q_try, lam_try = q.copy(), lam.copy()
         ok = False
         for it in range(max_iterations):
-            ev = system.evaluate(t, q_try, v0, load_factor=s)
+            ev = system.evaluate(t, q_try, v0, load_factor=s, mass=False)
             r = -ev.Q + (ev.G.T @ lam_try if nc else 0.0)
             # scale: the applied loads (gravity, preloads, loads: Q at s minus Q without them) and
             # the constraint forces; the net Q vanishes at the solution
@@ -88,11 +110,14 @@ def static_equilibrium(system: System, t: float, q: np.ndarray, *, load_steps: i
                 break
 
             def residual(qq: np.ndarray, vv: np.ndarray, s: float = s, lam_c: np.ndarray = lam_try) -> np.ndarray:
-                e = system.evaluate(t, qq, vv, jacobian=nc > 0, load_factor=s)
+                e = system.evaluate(t, qq, vv, jacobian=nc > 0, load_factor=s, mass=False)
                 return -e.Q + (e.G.T @ lam_c if nc else 0.0)
 
-            K, _ = jac(residual, q_try, v0, r0=r)
-            A = np.block([[K, ev.G.T], [ev.G, np.zeros((nc, nc))]]) if nc else K
+            K, _ = jac(residual, q_try, v0, r0=r, velocity=False, sparse=sparse)
+            if sparse:
+                A = sp.bmat([[K, sp.csr_matrix(ev.G.T)], [sp.csr_matrix(ev.G), None]], format="csr") if nc else K
+            else:
+                A = np.block([[K, ev.G.T], [ev.G, np.zeros((nc, nc))]]) if nc else K
             rhs = np.concatenate([r, ev.phi]) if nc else r
             dx = _solve(system, A, rhs)
             q_try = system.retract(q_try, dx[:n])

@@ -31,11 +31,11 @@ from mbs.joints.constraints import Constraints
 class Evaluation:
     """Everything one residual evaluation produces.
 
-    M (n_v, n_v) [kg, kg m, kg m^2 per coordinate]; Q (n_v,) generalized forces; phi (n_c,);
-    G (n_c, n_v) or None; ms the marker states.
+    M (n_v, n_v) [kg, kg m, kg m^2 per coordinate], None where evaluated without it; Q (n_v,)
+    generalized forces; phi (n_c,); G (n_c, n_v) or None; ms the marker states.
     """
 
-    M: np.ndarray
+    M: np.ndarray | None
     Q: np.ndarray
     phi: np.ndarray
     G: np.ndarray | None
@@ -82,15 +82,9 @@ class System:
         self.marker_index = {n: i for i, n in enumerate(self.marker_names)}
         self.v_body = np.concatenate([body_start[gi] + g.body_of_v for gi, g in enumerate(self.groups)]
                                      ).astype(np.int64) if self.n_v else np.zeros(0, np.int64)
-        self._M_const = np.zeros((self.n_v, self.n_v))
-        self._var_groups = []
-        for g, sl in zip(self.groups, self.v_slices):
-            if g.nv == 0:
-                continue
-            if g.mass_constant:
-                self._M_const[sl, sl] = g.mass(np.zeros(g.nq))
-            else:
-                self._var_groups.append((g, self.q_slices[self.groups.index(g)], sl))
+        self._M_built: np.ndarray | None = None  # the constant part of M, made at its first use
+        self._var_groups = [(g, qs, vs) for g, qs, vs in zip(self.groups, self.q_slices, self.v_slices)
+                            if g.nv and not g.mass_constant]
         self._ms = MarkerStates.empty(self.n_markers, self.width)
         self._ms_out: MarkerStates | None = None
         self._ms_forces: MarkerStates | None = None
@@ -132,6 +126,18 @@ class System:
         raise KeyError(body)
 
     # ------------------------------------------------------------------ evaluation
+    @property
+    def _M_const(self) -> np.ndarray:
+        """(n_v, n_v) the mass blocks of the groups whose mass is constant (zeros elsewhere), made
+        at the first call that needs M: the statics never do (n_v^2 memory, a long track's gigabytes)."""
+        if self._M_built is None:
+            M = np.zeros((self.n_v, self.n_v))
+            for g, vs in zip(self.groups, self.v_slices):
+                if g.nv and g.mass_constant:
+                    M[vs, vs] = g.mass(np.zeros(g.nq))
+            self._M_built = M
+        return self._M_built
+
     def mass(self, q: np.ndarray) -> np.ndarray:
         """(n_v, n_v) system mass matrix."""
         if not self._var_groups:
@@ -177,17 +183,17 @@ class System:
         return Q
 
     def evaluate(self, t: float, q: np.ndarray, v: np.ndarray, jacobian: bool = True,
-                 load_factor: float = 1.0) -> Evaluation:
-        """M, Q, Phi and G at (t, q, v). The marker states of the result live in a workspace that
-        the next call overwrites."""
+                 load_factor: float = 1.0, mass: bool = True) -> Evaluation:
+        """M, Q, Phi and G at (t, q, v); ``mass=False`` leaves M out (None: the statics). The marker
+        states of the result live in a workspace that the next call overwrites."""
         ms = self._fill_markers(self._ms, q, v)
         Q = np.empty(self.n_v)
-        M = self._M_const.copy() if self._var_groups else self._M_const
+        M = None if not mass else self._M_const.copy() if self._var_groups else self._M_const
         g_vec = self.gravity * load_factor
         for g, qs, vs in zip(self.groups, self.q_slices, self.v_slices):
             if not g.nv:
                 continue
-            if g.mass_constant:
+            if g.mass_constant or not mass:
                 Q[vs] = g.forces(t, q[qs], v[vs], g_vec)
             else:
                 M[vs, vs], Q[vs] = g.mass_and_forces(t, q[qs], v[vs], g_vec)

@@ -21,13 +21,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.linalg
+import scipy.sparse as sp
 
 from cadfem.errors import InputError, SolverError
 from mbs.bodies.markers import MarkerStates
+from mbs.forces.tangent import Matrix
 from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.linear_tangent import static_tangent
 from mbs.integrate.static import static_equilibrium
+from mbs.integrate.tangent_solve import sparse_wanted, symmetric_solver
 from mbs.scenario.build import scenario_from_dict
 from mbs.system.system import System
 from mbs.track.fastening import FasteningSetup, FootStrips, add_rail_seat
@@ -131,38 +133,20 @@ SERIAL_BLAS_BELOW = 2000
 MARKER_CACHE = 6
 #: most load applications of a repeated loading (solve_rail_on_seats ``cycles``)
 MAX_CYCLES = 1000
-#: Newton steps below this share of the coordinates' size end a stage (round-off level)
+#: Newton steps below this share of the coordinates' and marker positions' size end a stage (round-off level)
 STEP_TOL = 1e-13
 #: a kept tangent factorization is renewed where an iteration leaves more than this share of the
 #: residual (its convergence no longer fast); 0 renews it at every iteration (full Newton)
 REFRESH_RATIO = 0.25
 
 
-def _tangent_factor(K: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """The solve Q -> K^-1 Q for the quasi-Newton tangent K (n, n): Cholesky of its upper triangle
-    (the bodies, bushings and seat laws give a symmetric positive definite tangent; the
-    finite-difference part is symmetric to its round-off), else LU, else least squares (a
-    singular tangent)."""
-    try:
-        c = scipy.linalg.cho_factor(K, check_finite=False)
-        return lambda Q: scipy.linalg.cho_solve(c, Q, check_finite=False)
-    except np.linalg.LinAlgError:
-        pass
-    try:
-        lu = scipy.linalg.lu_factor(K, check_finite=False)
-    except (np.linalg.LinAlgError, ValueError):
-        lu = None
-    if lu is not None and np.all(np.isfinite(lu[0])) and np.abs(np.diag(lu[0])).min() > 0.0:
-        return lambda Q: scipy.linalg.lu_solve(lu, Q, check_finite=False)
-    return lambda Q: np.linalg.lstsq(K, Q, rcond=1e-12)[0]
-
-
-def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, *, load_steps: int,
+def _static(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, *, load_steps: int,
             tol: float, max_iterations: int = 60, start: float = 0.0, end: float = 1.0) -> tuple[np.ndarray, int]:
     """Static equilibrium ``Q(q; s) = 0`` for the load factor s stepping from ``start`` to ``end``
     (n steps; 0 -> 1 loads, 1 -> 0 unloads) by Newton with the tangent ``K_other +
     seats.tangent(q)`` (K_other: the constant stiffness of the bodies and the other force sets,
-    analytic or by finite differences once); a step that fails is halved (up to 8 times).
+    analytic or by finite differences once; a CSR matrix makes the seats' tangent sparse too,
+    mbs/integrate/tangent_solve.py); a step that fails is halved (up to 8 times).
 
     Modified Newton: a factorized tangent is kept, across load steps too, while each iteration
     cuts the residual by REFRESH_RATIO at least; where it does not, the tangent is formed and
@@ -170,6 +154,7 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
     The converged state is the same (the residual test does not depend on the tangent)."""
     n = system.n_v
     v0 = np.zeros(n)
+    sparse = sp.issparse(K_other)
     total, t_done, dt, splits = 0, 0.0, 1.0 / load_steps, 0
     solve: Callable[[np.ndarray], np.ndarray] | None = None
     while t_done < 1.0 - 1e-12:
@@ -187,23 +172,26 @@ def _static(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarra
             scale = max(scale, float(np.abs(system.forces(0.0, q, v0, load_factor=start) - Q0).max()))
         r_prev = math.inf
         for _ in range(max_iterations):
-            ev = system.evaluate(0.0, qt, v0, jacobian=False, load_factor=s)
+            ev = system.evaluate(0.0, qt, v0, jacobian=False, load_factor=s, mass=False)
             r = float(np.abs(ev.Q).max())
             if r <= tol * scale:
                 ok = True
                 break
             if solve is None or r > REFRESH_RATIO * r_prev:
                 # a new tangent where the last one no longer cuts the residual fast (modified Newton)
-                solve = _tangent_factor(K_other + seats.tangent(ev.ms, n, s))
+                solve = symmetric_solver(K_other + seats.tangent(ev.ms, n, s, sparse=sparse), "rail on seats")
             r_prev = r
             dx = solve(ev.Q)
             if not np.all(np.isfinite(dx)):
                 break
             qt = system.retract(qt, dx)
             total += 1
-            if np.abs(dx).max() <= STEP_TOL * (1.0 + float(np.abs(qt).max())):
-                # the step is at round-off: a stiff element (a 1e12 N/m bearing) keeps the force
-                # residual above tol * scale by eps * k * |position| however close q is
+            reach = max(float(np.abs(qt).max()), float(np.abs(ev.ms.pos).max()) if system.n_markers else 0.0)
+            if np.abs(dx).max() <= STEP_TOL * (1.0 + reach):
+                # the step is at round-off: a stiff element (a 1e12 N/m bearing, a 1e10 N/m cell
+                # joint) keeps the force residual above tol * scale by eps * k * |position| however
+                # close q is; the positions it measures are the markers' global ones (hundreds of
+                # metres along a long rail), so their size sets the round-off of the step
                 ok = True
                 break
         if ok:
@@ -229,7 +217,7 @@ def _blas_threads(n: int) -> Iterator[None]:
         yield
 
 
-def _solve_stage(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, load_steps: int,
+def _solve_stage(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, load_steps: int,
                  tol: float, start: float = 0.0, end: float = 1.0) -> tuple[np.ndarray, int]:
     """The quasi-Newton solution; where a loading stage (0 -> 1) fails (stick-slip or gap switching
     that the approximate tangent does not follow), the multibody static solver with the
@@ -238,7 +226,7 @@ def _solve_stage(system: System, seats: SeatForces, K_other: np.ndarray, q: np.n
         return _solve_stage_in(system, seats, K_other, q, load_steps, tol, start, end)
 
 
-def _solve_stage_in(system: System, seats: SeatForces, K_other: np.ndarray, q: np.ndarray, load_steps: int,
+def _solve_stage_in(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, load_steps: int,
                     tol: float, start: float, end: float) -> tuple[np.ndarray, int]:
     try:
         return _static(system, seats, K_other, q, load_steps=load_steps, tol=tol, start=start, end=end)
@@ -344,9 +332,11 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
     # constant stiffness of the bodies and the linear force sets (bushings): analytic where the
     # bodies are linear or rigid and the bushings unstressed at the start, else by differences once
     plain = System(base.groups, others, base.constraints, np.zeros(3), "bodies")
-    K_other = static_tangent(plain, q0)
+    sparse = sparse_wanted(base.n_v)
+    K_other = static_tangent(plain, q0, sparse)
     if K_other is None:
-        K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0, velocity=False)
+        K_other, _ = TangentJacobian(plain)(lambda qq, vv: -plain.forces(0.0, qq, vv), q0, v0, velocity=False,
+                                            sparse=sparse)
     stage1 = System(base.groups, [seats, *others], base.constraints, np.zeros(3), "clamps installed")
     q1, it1 = _solve_stage(stage1, seats, K_other, q0, load_steps, tol)
     ms1 = stage1.marker_states(q1, v0)

@@ -23,8 +23,12 @@ LONG_RECIPE = RECIPES_DIR / "rail_long.toml"
 #: the study's section (rail_long.toml): 21 seats at 0.6 m
 N_SEATS = 21
 SEAT_SPACING_M = 0.6
-#: accepted numbers of seats and seat spacings [m] of other sections
+#: accepted numbers of seats and seat spacings [m] of other sections; one body of the whole rail
+#: (about 0.9 GB per metre of rail to make) stops at SEATS_RANGE, a rail of cells (one cell body,
+#: sparse statics: about 3 MB and 0.04 s per seat, docs/benchmarks.md) at CELL_SEATS_MAX: 1 km at
+#: the 0.4 m spacing, 1.5 km at 0.6 m
 SEATS_RANGE = (5, 61)
+CELL_SEATS_MAX = 2500
 SPACING_RANGE_M = (0.4, 1.0)
 #: the assumed bogie wheelbase [m] (``wheelbase_m`` sets another); the wheels stand above seats
 #: (see the module docstring)

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
+import scipy.sparse as sp
 
 from cadfem.errors import InputError
 from mbs.bodies.markers import MarkerStates
@@ -217,12 +218,14 @@ class SeatForces(ForceSet):
             d[fr] = np.where(np.abs(el) < lim, self.k[fr], 0.0) + REGULARIZATION * self.k[fr]
         return d
 
-    def tangent(self, ms: MarkerStates, n_v: int, load_factor: float = 1.0) -> np.ndarray:
+    def tangent(self, ms: MarkerStates, n_v: int, load_factor: float = 1.0,
+                sparse: bool = False) -> np.ndarray | sp.csr_matrix:
         """(n_v, n_v) approximate -dQ/dv = sum df/dm g g^T (g = dm/dv; the curvature of the
-        measures times the forces is left out)."""
+        measures times the forces is left out); ``sparse``: a CSR matrix."""
         m, ga, gb = self.measures(ms)
         d = self.force_rates(m, load_factor if self.preload_scaled else 1.0)
-        return block_tangent(ms.cols, self.ia, self.ib, ga[:, None, :], gb[:, None, :], d[:, None, None], n_v)
+        return block_tangent(ms.cols, self.ia, self.ib, ga[:, None, :], gb[:, None, :], d[:, None, None], n_v,
+                             sparse)
 
     # ------------------------------------------------------------------ ForceSet
     def generalized_forces(self, t: float, ms: MarkerStates, v: np.ndarray, n_v: int,

@@ -132,9 +132,7 @@ def _is_installed(name: str) -> bool:
         if importlib.util.find_spec("pypardiso") is None:
             return False
         try:
-            from pypardiso import PyPardisoSolver
-
-            PyPardisoSolver()  # loads mkl_rt
+            _pardiso_solver(11)  # loads mkl_rt
         except (ImportError, OSError):
             return False
         return True
@@ -251,8 +249,23 @@ _PARDISO_ERRORS = {
 }
 
 
-def _pardiso(A: sp.csr_matrix, symmetric: bool) -> Factor:
+def _pardiso_solver(mtype: int):
+    """A new PyPardisoSolver. pypardiso looks for MKL's mkl_rt library at every construction
+    (ctypes.util.find_library, which starts subprocesses, then a recursive glob of the
+    environment: about 0.2 s); the path found the first time is handed to the later ones through
+    pypardiso's own setting, the environment variable PYPARDISO_MKL_RT."""
+    import os
+
     from pypardiso import PyPardisoSolver
+
+    solver = PyPardisoSolver(mtype=mtype)
+    name = getattr(solver.libmkl, "_name", None)
+    if name and "PYPARDISO_MKL_RT" not in os.environ:
+        os.environ["PYPARDISO_MKL_RT"] = name
+    return solver
+
+
+def _pardiso(A: sp.csr_matrix, symmetric: bool) -> Factor:
     from pypardiso.pardiso_wrapper import PyPardisoError
 
     n = A.shape[0]
@@ -275,7 +288,7 @@ def _pardiso(A: sp.csr_matrix, symmetric: bool) -> Factor:
     solver = None
     code = None
     for mtype in mtypes:
-        trial = PyPardisoSolver(mtype=mtype)
+        trial = _pardiso_solver(mtype)
         trial.iparm[0] = 1  # use the iparm values below, defaults elsewhere
         trial.iparm[1] = 2  # METIS nested dissection ordering
         trial.iparm[7] = 0  # no iterative refinement: keeps the solve one fixed linear operator (Lanczos)

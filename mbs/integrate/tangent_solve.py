@@ -1,0 +1,66 @@
+"""Solving with a static tangent: dense for small systems, sparse for long chains of bodies.
+
+A track of many bodies (a rail of cells, mbs/track/rail_cells.py) couples each body only to its
+neighbours and its seats, so its tangent is banded: a dense factorization costs n^3 / 3 and n^2
+memory where a sparse one costs about n. ``SPARSE_FROM`` is the size from which the statics build
+their tangents sparse (measured crossover, docs/benchmarks.md "Long rail from short bodies").
+
+:func:`symmetric_solver` factors a symmetric tangent once and returns its solve: Cholesky, else
+LU, else (dense and small only) least squares for a singular tangent; a sparse tangent uses the
+sparse backends of :mod:`cadfem.linsolve` (CHOLMOD, PARDISO or SuperLU).
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse as sp
+
+from cadfem.errors import SolverError
+from cadfem.linsolve import factorize
+
+#: coordinates from which the statics build and factor their tangents sparse
+SPARSE_FROM = 1500
+#: a sparse tangent that no sparse factorization takes is solved dense up to this size (least
+#: squares for a singular one); beyond it, that is an error
+DENSE_FALLBACK_MAX = 6000
+
+Solve = Callable[[np.ndarray], np.ndarray]
+
+
+def sparse_wanted(n: int) -> bool:
+    """Whether a system of n coordinates gets sparse tangents."""
+    return n >= SPARSE_FROM
+
+
+def symmetric_solver(K: np.ndarray | sp.spmatrix, what: str = "tangent") -> Solve:
+    """The solve Q -> K^-1 Q for the symmetric (n, n) tangent K, dense or sparse; ``what`` names
+    it in the error of a singular sparse tangent too large to solve dense."""
+    if sp.issparse(K):
+        for symmetric in (True, False):
+            try:
+                return factorize(sp.csr_matrix(K), symmetric=symmetric).solve
+            except SolverError:
+                continue
+        n = K.shape[0]
+        if n > DENSE_FALLBACK_MAX:
+            raise SolverError(f"{what}: the sparse tangent of {n} coordinates is singular (a motion that no "
+                              f"spring holds); no dense fallback above {DENSE_FALLBACK_MAX} coordinates")
+        K = K.toarray()
+    try:
+        c = scipy.linalg.cho_factor(K, check_finite=False)
+        return lambda Q: scipy.linalg.cho_solve(c, Q, check_finite=False)
+    except np.linalg.LinAlgError:
+        pass
+    try:
+        with warnings.catch_warnings():  # a singular tangent is met below (least squares)
+            warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+            lu = scipy.linalg.lu_factor(K, check_finite=False)
+    except (np.linalg.LinAlgError, ValueError):
+        lu = None
+    if lu is not None and np.all(np.isfinite(lu[0])) and np.abs(np.diag(lu[0])).min() > 0.0:
+        return lambda Q: scipy.linalg.lu_solve(lu, Q, check_finite=False)
+    return lambda Q: np.linalg.lstsq(K, Q, rcond=1e-12)[0]
