@@ -97,6 +97,17 @@ def test_wheelbase_option():
         ts.wheelbase_option({"wheelbase-mm": "20000"})
 
 
+def test_layout_option_takes_more_seats_with_cells():
+    """One body stops at 61 seats; a rail of cells (sparse statics) goes on to CELL_SEATS_MAX."""
+    assert ts.layout_options({"seats": "100"}, cells=True) == {"seats": 100, "seat_spacing_m": 0.6}
+    assert ts.layout_options({"seats": str(rl.CELL_SEATS_MAX)}, cells=True)["seats"] == rl.CELL_SEATS_MAX
+    with pytest.raises(InputError, match="--cells P"):
+        ts.layout_options({"seats": "100"})
+    ts.check_seats(100, cells=True)
+    with pytest.raises(InputError, match="5..61 \\(up to"):
+        ts.check_seats(100)
+
+
 @pytest.mark.parametrize("argv, message", [
     (["--scenario", "prudhomme", "--seats", "4"], "range 5..61"),
     (["--scenario", "prudhomme", "--wheelbase-mm", "3000"], "sleepers.prudhomme.wheelbase_m"),
