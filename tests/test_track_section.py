@@ -614,6 +614,30 @@ def test_rail_from_cells_matches_the_one_body(short_track_body):
         run_track_section("typical-C", "skl21", "zw700", cells=1, body_file=short_track_body, **kw)
 
 
+def test_long_rail_from_cells_is_local(short_track_body):
+    """36.6 m and 72.6 m of rail from 1-seat cells (the statics sparse: above SPARSE_FROM
+    coordinates): the wheels' zone does not feel the length. The loaded seat's head agrees to 1e-6
+    and the whole line within 12 m of the wheels to 1e-6 mm (measured 1.7e-7 mm): the load's
+    influence decays along the rail on its elastic seats, and so does that of the shorter rail's
+    free ends, 18 m out (by about half per seat). What stays far out, about 0.1 % of the peak, is
+    the clamps' installation, the same at every seat."""
+    from mbs.analyses.track_section import run_track_section
+    from mbs.integrate.tangent_solve import SPARSE_FROM
+
+    kw = {"lateral_stiffness_N_per_m": LUMPED, "body_cache": short_track_body.parent, "cells": 1}
+    mid, long = (run_track_section("typical-C", "skl21", "zw700", seats=n, **kw) for n in (61, 121))
+    assert long["coordinates"] > mid["coordinates"] > SPARSE_FROM
+    assert long["rail_head_lateral_mm"] == pytest.approx(mid["rail_head_lateral_mm"], rel=1e-6)
+    lines, near = [], []
+    for out in (mid, long):
+        x = np.array(out["displacement_line"]["x_m"])
+        sel = np.abs(x - np.mean(out["loads"]["wheel_x_m"])) <= 12.0
+        lines.append(np.array(out["displacement_line"]["rail_head_lateral_mm"])[sel])
+        near.append(x[sel] - np.mean(out["loads"]["wheel_x_m"]))
+    assert near[0] == pytest.approx(near[1], abs=1e-9) and near[0].size == 41
+    assert np.abs(lines[0] - lines[1]).max() <= 1e-6
+
+
 def test_rail_from_cells_sparse_statics_are_the_dense_ones(short_track_body, monkeypatch):
     """The sparse tangents that long chains of cells use (from SPARSE_FROM coordinates,
     mbs/integrate/tangent_solve.py) forced on the 7-cell chain: the same equilibrium as the dense
