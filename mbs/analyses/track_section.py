@@ -86,6 +86,10 @@ def long_rail_body(cache_dir: Path | None = None, extra: tuple[str, ...] = (), s
     return rail_body(recipe, cache_dir, (*extra, *cut))
 
 
+#: said where a number of seats that only a rail of cells takes is given for one body
+CELLS_HINT = f" (up to {CELL_SEATS_MAX} with cells: --cells P)"
+
+
 def seats_range(cells: bool = False) -> tuple[int, int]:
     """The accepted numbers of rail seats: of one rail body (SEATS_RANGE), or of a rail of cells
     (up to CELL_SEATS_MAX)."""
@@ -97,8 +101,7 @@ def check_seats(seats: Any, cells: bool = False) -> None:
     takes is refused with the hint to build the rail from cells."""
     lo, hi = seats_range(cells)
     if not (isinstance(seats, int) and lo <= seats <= hi):
-        more = (f" (up to {CELL_SEATS_MAX} with cells: --cells P)"
-                if not cells and isinstance(seats, int) and hi < seats <= CELL_SEATS_MAX else "")
+        more = CELLS_HINT if not cells and isinstance(seats, int) and hi < seats <= CELL_SEATS_MAX else ""
         raise InputError(f"seats = {seats!r}: give a whole number of rail seats, {lo}..{hi}{more}")
 
 
@@ -317,7 +320,7 @@ def layout_options(params: dict[str, Any], cells: bool = False) -> dict[str, Any
             number_option(params, "seats", *seats_range(True))
         except InputError:
             raise exc from None
-        raise InputError(f"{exc} (up to {CELL_SEATS_MAX} with cells: --cells P)") from None
+        raise InputError(f"{exc}{CELLS_HINT}") from None
     if n is not None and n != int(n):
         raise InputError(f"seats = {params['seats']!r} must be a whole number of rail seats")
     sp = number_option(params, "seat-spacing-mm", SPACING_RANGE_M[0] * 1e3, SPACING_RANGE_M[1] * 1e3)

@@ -3,7 +3,7 @@
 A track of many bodies (a rail of cells, mbs/track/rail_cells.py) couples each body only to its
 neighbours and its seats, so its tangent is banded: a dense factorization costs n^3 / 3 and n^2
 memory where a sparse one costs about n. ``SPARSE_FROM`` is the size from which the statics build
-their tangents sparse (measured crossover, docs/benchmarks.md "Long rail from short bodies").
+their tangents sparse (measured crossover, docs/benchmarks.md "Kilometres of rail").
 
 :func:`symmetric_solver` factors a symmetric tangent once and returns its solve: Cholesky, else
 LU, else (dense and small only) least squares for a singular tangent; a sparse tangent uses the
