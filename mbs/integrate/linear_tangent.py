@@ -7,26 +7,25 @@ bushings that carry no force at q (no preload, unstressed): the bushings' tangen
 exactly ``sum G^T K G`` (:meth:`mbs.forces.bushing.Bushings.tangent`; the term of the measures'
 curvature times the force vanishes with the force). Any other system gives None: use the
 finite-difference :class:`mbs.integrate.jacobian.TangentJacobian`, which the tests compare this with.
-``sparse=True`` returns the same matrix in CSR form (long chains of bodies, docs/mbs.md "Statics").
+``sparse=True`` returns the same matrix in CSR form (long chains of bodies, docs/mbs.md "Sparse statics").
 """
 
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 from mbs.bodies.ground import Ground
 from mbs.bodies.ground_flex import GroundFlexBody
 from mbs.bodies.rigid import RigidBodies
 from mbs.forces.bushing import Bushings
-from mbs.forces.tangent import BlockSum
+from mbs.forces.tangent import BlockSum, Matrix
 from mbs.system.system import System
 
 #: a bushing measure below this [m, rad] counts as unstressed (the round-off of the initial measures)
 UNSTRESSED = 1e-12
 
 
-def static_tangent(system: System, q: np.ndarray, sparse: bool = False) -> np.ndarray | sp.csr_matrix | None:
+def static_tangent(system: System, q: np.ndarray, sparse: bool = False) -> Matrix | None:
     """(n_v, n_v) ``-dQ/dq`` at (q, v = 0), or None where the system is not of the kind above;
     ``sparse``: a CSR matrix."""
     n = system.n_v

@@ -19,6 +19,7 @@ import scipy.sparse as sp
 
 from cadfem.errors import SolverError
 from cadfem.linsolve import factorize
+from mbs.forces.tangent import Matrix
 from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.tangent_solve import DENSE_FALLBACK_MAX, sparse_wanted
 from mbs.system.system import System
@@ -43,7 +44,7 @@ def _free_motion(system: System, A: np.ndarray) -> str:
     return ", ".join(vn[i] for i in idx if abs(null[i]) > 1e-3 * np.abs(null).max())
 
 
-def _solve(system: System, A: np.ndarray | sp.csr_matrix, rhs: np.ndarray) -> np.ndarray:
+def _solve(system: System, A: Matrix, rhs: np.ndarray) -> np.ndarray:
     """Newton step A dx = -rhs; a singular A is solved in the least-squares sense when the load
     has no component along its null space (a free motion that nothing pushes, like the spin of
     a body hanging from a point spring), else it is an error naming the free coordinates. A

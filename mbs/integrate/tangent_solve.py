@@ -21,6 +21,7 @@ import scipy.sparse as sp
 
 from cadfem.errors import SolverError
 from cadfem.linsolve import factorize
+from mbs.forces.tangent import Matrix
 
 #: coordinates from which the statics build and factor their tangents sparse
 SPARSE_FROM = 1500
@@ -36,7 +37,7 @@ def sparse_wanted(n: int) -> bool:
     return n >= SPARSE_FROM
 
 
-def symmetric_solver(K: np.ndarray | sp.spmatrix, what: str = "tangent") -> Solve:
+def symmetric_solver(K: Matrix, what: str = "tangent") -> Solve:
     """The solve Q -> K^-1 Q for the symmetric (n, n) tangent K, dense or sparse; ``what`` names
     it in the error of a singular sparse tangent too large to solve dense."""
     if sp.issparse(K):

@@ -14,7 +14,7 @@ torques at rail interfaces. Two static stages, as in the laboratory:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,7 +29,7 @@ from mbs.forces.tangent import Matrix
 from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.linear_tangent import static_tangent
 from mbs.integrate.static import static_equilibrium
-from mbs.integrate.tangent_solve import sparse_wanted, symmetric_solver
+from mbs.integrate.tangent_solve import Solve, sparse_wanted, symmetric_solver
 from mbs.scenario.build import scenario_from_dict
 from mbs.system.system import System
 from mbs.track.fastening import FasteningSetup, FootStrips, add_rail_seat
@@ -156,7 +156,7 @@ def _static(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, *
     v0 = np.zeros(n)
     sparse = sp.issparse(K_other)
     total, t_done, dt, splits = 0, 0.0, 1.0 / load_steps, 0
-    solve: Callable[[np.ndarray], np.ndarray] | None = None
+    solve: Solve | None = None
     while t_done < 1.0 - 1e-12:
         t = min(1.0, t_done + dt)
         s = start + (end - start) * t
