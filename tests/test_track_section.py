@@ -654,3 +654,28 @@ def test_rail_from_cells_sparse_statics_are_the_dense_ones(short_track_body, mon
     assert np.abs(a - b).max() <= 1e-7  # mm: both converged to tol 1e-9 of the load scale
     assert sparse["loaded_seat"]["rail_rotation_deg"] == pytest.approx(dense["loaded_seat"]["rail_rotation_deg"],
                                                                        rel=1e-6)
+
+
+def test_rail_from_cells_in_time_lands_on_the_static_solution(short_track_body):
+    """The 7-cell rail of 1-seat cells with the wheel loads put on suddenly at t = 0 on the
+    installed rail (mbs/analyses/track_dynamics.py). With rho_inf = 0 and 20 ms steps, far longer
+    than the track's periods, generalized-alpha damps every mode within a few steps: the head line
+    ends on the static solution within 1e-6 mm (measured 3e-10 mm), dense and sparse alike; the two
+    paths agree within the Newton tolerance throughout. Before it settles the head overshoots the
+    static peak (a suddenly applied load; measured 1.52 x at these coarse steps)."""
+    from mbs.analyses.track_dynamics import step_load_run
+    from mbs.analyses.track_section import head_line, solve_track_section
+
+    ts = solve_track_section("typical-C", "skl21", "zw700", lateral_stiffness_N_per_m=LUMPED, seats=7,
+                             body_cache=short_track_body.parent, cells=1)
+    static = head_line(ts)
+    runs = {m: step_load_run(ts, 0.4, 0.02, rho_inf=0.0, matrices=m) for m in ("dense", "sparse")}
+    for m, run in runs.items():
+        assert run.sparse == (m == "sparse")
+        assert run.t[-1] == pytest.approx(0.4) and run.line.shape == (run.t.size, 7)
+        assert np.abs(run.line[0] - head_line(ts, ts.sol.q_pre)).max() <= 1e-12  # starts installed, at rest
+        assert np.abs(run.line[-1] - static).max() <= 1e-9, m
+        assert run.line.max() > 1.2 * static.max()
+    a, b = runs["dense"], runs["sparse"]
+    assert np.array_equal(a.t, b.t)
+    assert np.abs(a.line - b.line).max() <= 1e-6 * static.max()

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -44,7 +44,7 @@ from mbs.analyses.options import (
     fastening_recipe,
     number_option,
 )
-from mbs.track.assembly import RailLoad, solve_rail_on_seats
+from mbs.track.assembly import RailLoad, SolvedRail, solve_rail_on_seats
 from mbs.track.data.study_tables import TRACK_CONTACT_FORCES
 from mbs.track.rail_cells import DESCRIPTION as CELL_JOINTS
 from mbs.track.rail_cells import (
@@ -202,13 +202,42 @@ def wheel_load(scenario: str, seat: int, cant: float = 0.0) -> RailLoad:
     return RailLoad(f"head_{seat}", tuple(F), tuple(np.cross(r, F)))
 
 
-def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
-                      preload_N: float | None = None, pad_factor: float = 1.0, body_file: Path | None = None,
-                      body_cache: Path | None = None, results_dir: Path | None = None,
-                      recipe: FasteningRecipe | None = None, cant_1_in: float = 0.0, seats: int = N_SEATS,
-                      seat_spacing_m: float = SEAT_SPACING_M, wheelbase_m: float = BOGIE_WHEELBASE_M,
-                      cells: int | None = None) -> dict[str, Any]:
-    """Solve the long rail section; returns the JSON-ready summary (mm / kN keys).
+@dataclass(frozen=True)
+class TrackSection:
+    """A solved long rail section: the static solution ``sol`` (its system is the loaded one, the
+    start of a dynamic run too: docs/mbs.md "Sparse dynamics"), the fastening setup, the rail's
+    cells (one cell: one body), the seats' x [m] (n,), the loaded seats (1-based), the foot support
+    and the rail's (or its cells') body file; the case (scenario, pad option, lumped lateral
+    stiffness [N/m] or None, wheelbase asked [m], cant 1:N, seats per cell or None)."""
+
+    sol: SolvedRail
+    setup: Any
+    chain: RailCells
+    x: np.ndarray
+    wheels: tuple[int, int]
+    support: str
+    body_file: Path
+    scenario: str
+    pad_option: str
+    lateral_stiffness_N_per_m: float | None
+    wheelbase_m: float
+    cant_1_in: float
+    cells: int | None
+
+
+def run_track_section(scenario: str, clamp: str, pad: str, **options: Any) -> dict[str, Any]:
+    """Solve the long rail section (:func:`solve_track_section`, same options); returns the
+    JSON-ready summary (mm / kN keys)."""
+    return section_summary(solve_track_section(scenario, clamp, pad, **options))
+
+
+def solve_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_N_per_m: float | None = None,
+                        preload_N: float | None = None, pad_factor: float = 1.0, body_file: Path | None = None,
+                        body_cache: Path | None = None, results_dir: Path | None = None,
+                        recipe: FasteningRecipe | None = None, cant_1_in: float = 0.0, seats: int = N_SEATS,
+                        seat_spacing_m: float = SEAT_SPACING_M, wheelbase_m: float = BOGIE_WHEELBASE_M,
+                        cells: int | None = None) -> TrackSection:
+    """The static solution of the long rail section.
 
     cells : build the rail from cells of this many seats joined at their end sections
         (mbs/track/rail_cells.py; a divisor of ``seats``); None: one body of the whole section
@@ -251,22 +280,40 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
     loads = [replace(wheel_load(scenario, s, cant), interface=chain.name(s, "head")) for s in wheels]
     sol = solve_rail_on_seats(body, seat_names, setup, loads, seat_strips=strips, extra=placed,
                               labels=[f"seat_{i}" for i in range(1, n + 1)])
-    rec = setup.recipe
-    gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m"))
-    line = np.array([sol.point_displacement(chain.name(i, "head"), gauge)[1] for i in range(1, n + 1)])
+    return TrackSection(sol, setup, chain, x, wheels, support, Path(body), scenario, str(pad), lateral_stiffness_N_per_m,
+                        float(wheelbase_m), float(cant_1_in), cells)
+
+
+def head_line(ts: TrackSection, q: np.ndarray | None = None) -> np.ndarray:
+    """(n,) lateral displacement [m] of the gauge point of the head above every seat at q
+    (default the static solution), from the rail's start."""
+    rec = ts.setup.recipe
+    gauge = np.array([0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m")])
+    k = [ts.sol.system.marker_index[ts.chain.name(i, "head")] for i in range(1, ts.x.size + 1)]
+    now, ref = ts.sol.markers(q), ts.sol.markers(ts.sol.q0)  # the marker states once, not per seat
+    return (now.pos[k, 1] + now.axes[k, 1, :] @ gauge) - (ref.pos[k, 1] + ref.axes[k, 1, :] @ gauge)
+
+
+def section_summary(ts: TrackSection) -> dict[str, Any]:
+    """The JSON-ready summary of a solved section (run_track_section)."""
+    sol, setup, chain, x, wheels, support = ts.sol, ts.setup, ts.chain, ts.x, ts.wheels, ts.support
+    scenario, cant_1_in, cells, lateral_stiffness_N_per_m = ts.scenario, ts.cant_1_in, ts.cells, \
+        ts.lateral_stiffness_N_per_m
+    n = x.size
+    line = head_line(ts)
     k = int(np.argmax(line))
     loaded = summarize(sol, setup, seat=chain.name(wheels[0], "seat"), load_marker=chain.name(wheels[0], "head"),
                        load_ref=(0.0, 0.0, 0.0), seat_index=wheels[0] - 1)
     c = TRACK_CONTACT_FORCES[scenario]
     return {
-        "scenario": scenario, "clamp": setup.clamp.name, "pad": setup.pad.name, "pad_option": str(pad),
+        "scenario": scenario, "clamp": setup.clamp.name, "pad": setup.pad.name, "pad_option": ts.pad_option,
         "rail_cant_1_in": float(cant_1_in),
         "seats": int(n), "seat_spacing_m": round(float(np.median(np.diff(x))), 9),
         "rail_head_lateral_mm": float(line.max() * 1e3),
         "rail_head_lateral_at_m": float(x[k]),
         "displacement_line": {"x_m": x.tolist(), "rail_head_lateral_mm": (line * 1e3).tolist()},
         "loads": {"L_kN": c["L_kN"], "V_kN": c["V_kN"], "y_mm": c["y_mm"], "z_mm": c["z_mm"],
-                  "wheel_x_m": [float(x[s - 1]) for s in wheels], "wheelbase_asked_m": float(wheelbase_m)},
+                  "wheel_x_m": [float(x[s - 1]) for s in wheels], "wheelbase_asked_m": ts.wheelbase_m},
         "loaded_seat": {key: loaded[key] for key in ("rail_foot_lateral_mm", "rail_rotation_deg", "element_forces")},
         "fastening": {"foot_support": support,
                       "lateral_stiffness_kN_mm": None if lateral_stiffness_N_per_m is None
@@ -274,7 +321,7 @@ def run_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffness_
                       "rail_seat_preload_kN": 2.0 * setup.preload_per_clamp_N / 1e3,
                       "pad_source": setup.pad.source,
                       "recipe_overrides": dict(setup.recipe.overrides)},
-        "body_file": str(body),
+        "body_file": str(ts.body_file),
         "rail_cells": None if cells is None else {"seats_per_cell": chain.per_cell, "cells": chain.n_cells,
                                                   "cell_length_m": chain.cell_length_m, "joints": CELL_JOINTS},
         "newton_iterations": sol.iterations,

@@ -11,6 +11,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 
 import numpy as np
+import scipy.sparse as sp
 
 from mbs.bodies.markers import MarkerStates
 
@@ -54,6 +55,11 @@ class BodyGroup(ABC):
     @abstractmethod
     def mass(self, q: np.ndarray) -> np.ndarray:
         """(nv, nv) mass matrix of the group (block diagonal over its bodies)."""
+
+    def mass_sparse(self, q: np.ndarray) -> sp.csr_matrix:
+        """(nv, nv) the mass matrix as CSR (a long system's sparse integration, docs/mbs.md
+        "Sparse dynamics"); groups of many bodies override it to skip the dense block."""
+        return sp.csr_matrix(self.mass(q))
 
     @abstractmethod
     def forces(self, t: float, q: np.ndarray, v: np.ndarray, gravity: np.ndarray) -> np.ndarray:

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from mbs.bodies import kernels
 from mbs.bodies.base import BodyGroup
@@ -58,9 +59,8 @@ class RigidBodies(BodyGroup):
         M = np.zeros((n, 6, 6))
         M[:, 0, 0] = M[:, 1, 1] = M[:, 2, 2] = self.m
         M[:, 3:, 3:] = self.J
-        self._M = np.zeros((6 * n, 6 * n))
-        for i in range(n):  # once, at construction
-            self._M[6 * i:6 * i + 6, 6 * i:6 * i + 6] = M[i]
+        self._blocks = M  # (n, 6, 6) per-body mass blocks
+        self._M_dense: np.ndarray | None = None  # the (6 n, 6 n) block diagonal, made at its first use
         # marker Jacobian parts that do not depend on the state
         self._skew_p = skew(self.mk_p)  # (k, 3, 3)
         self._skew_C = skew(np.transpose(self.mk_C, (0, 2, 1)))  # (k, 3 axes, 3, 3): C_i~
@@ -92,7 +92,19 @@ class RigidBodies(BodyGroup):
 
     # ------------------------------------------------------------------ dynamics
     def mass(self, q: np.ndarray) -> np.ndarray:
-        return self._M
+        if self._M_dense is None:
+            i = np.arange(self.n)
+            M = np.zeros((self.n, 6, self.n, 6))
+            M[i, :, i, :] = self._blocks
+            self._M_dense = M.reshape(self.nv, self.nv)
+        return self._M_dense
+
+    def mass_sparse(self, q: np.ndarray) -> sp.csr_matrix:
+        """(6 n, 6 n) CSR of the bodies' 6 x 6 blocks diag(m, m, m, J) only."""
+        n = self.n
+        M = sp.bsr_matrix((self._blocks, np.arange(n), np.arange(n + 1)), shape=(self.nv, self.nv)).tocsr()
+        M.eliminate_zeros()
+        return M
 
     def forces(self, t: float, q: np.ndarray, v: np.ndarray, gravity: np.ndarray) -> np.ndarray:
         from mbs.integrate.kernels import rigid_forces

@@ -12,7 +12,10 @@ acceleration-like variable a and c = (1 - alpha_f) / (1 - alpha_m)::
 Newton on (v_dot_{n+1}, lambda_{n+1}) with the iteration matrix
 ``[[M + gamma h c C_t + beta h^2 c K_t, G^T], [c G, 0]]`` (the scaling makes it O(1)
 conditioned as h -> 0). K_t, C_t come from finite differences (mbs.integrate.jacobian) and are
-reused while Newton converges fast (modified Newton). Step-size control: a step whose Newton
+reused while Newton converges fast (modified Newton). From SPARSE_FROM coordinates (or with
+``[solver] matrices = "sparse"``) M, K_t, C_t and the iteration matrix are CSR and the latter is
+factored by a sparse LU (docs/mbs.md "Sparse dynamics"): a long track's coupling is local, so a
+step costs about n instead of n^3. Step-size control: a step whose Newton
 iteration fails is retried with h/4; with ``adaptive`` the local error estimate
 ``(beta - 1/6) h^2 (a_{n+1} - a_n)`` picks the next step (and rejects steps above tolerance).
 """
@@ -24,13 +27,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.linalg.lapack import dgetrf as _getrf
-from scipy.linalg.lapack import dgetrs as _getrs
+import scipy.sparse as sp
 
 from cadfem.errors import SolverError
+from mbs.forces.tangent import Matrix
 from mbs.integrate import kernels
 from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.settings import SolverSettings, genalpha_coefficients
+from mbs.integrate.tangent_solve import Solve, general_solver, sparse_wanted
 from mbs.system.system import System
 
 #: contraction err_k / err_(k-1) above which an old Jacobian is refreshed, and above which a
@@ -87,11 +91,12 @@ class GeneralizedAlpha:
         if not 0.0 <= settings.rho_inf <= 1.0:
             raise SolverError(f"rho_inf = {settings.rho_inf} must lie in 0..1")
         self.am, self.af, self.gamma, self.beta = genalpha_coefficients(settings.rho_inf)
+        self.sparse = sparse_wanted(system.n_v + system.n_c, settings.matrices)
         self.jac = TangentJacobian(system)
         self.stats = Statistics()
-        self._K: np.ndarray | None = None
-        self._C: np.ndarray | None = None
-        self._lu = None
+        self._K: Matrix | None = None
+        self._C: Matrix | None = None
+        self._lu: Solve | None = None
         self._lu_h = -1.0
         self._fresh = False  # Jacobian computed in the current step
         self._prev: tuple[float, np.ndarray, np.ndarray] | None = None  # (t, v_dot, lambda) of the step before
@@ -99,8 +104,8 @@ class GeneralizedAlpha:
         self._f_prev = self.f_floor  # force scale of the last accepted state
         self._f_next = self.f_floor
         self._G0 = np.zeros((0, system.n_v))
-        M0 = system.mass(system.initial_state()[0])
-        self._m_scale = float(np.abs(np.diag(M0)).max()) if system.n_v else 1.0
+        M0 = system.mass(system.initial_state()[0], sparse=self.sparse)
+        self._m_scale = float(np.abs(M0.diagonal()).max()) if system.n_v else 1.0
 
     # ------------------------------------------------------------------ Newton pieces
     def _refresh_jacobian(self, t: float, q: np.ndarray, v: np.ndarray, vdot: np.ndarray, lam: np.ndarray,
@@ -108,24 +113,32 @@ class GeneralizedAlpha:
         sysm = self.system
 
         def residual(qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
-            return sysm.dynamic_residual(t, qq, vv, vdot, lam)
+            return sysm.dynamic_residual(t, qq, vv, vdot, lam, sparse=self.sparse)
 
         n0 = self.jac.n_evaluations
-        self._K, self._C = self.jac(residual, q, v, r0=r0)
+        self._K, self._C = self.jac(residual, q, v, r0=r0, sparse=self.sparse)
         self.stats.residual_evaluations += self.jac.n_evaluations - n0
         self.stats.jacobian_evaluations += 1
         self._lu = None
         self._fresh = True
 
-    def _factor(self, h: float, M: np.ndarray, G: np.ndarray | None) -> None:
+    def _factor(self, h: float, M: Matrix, G: np.ndarray | None) -> None:
         sysm = self.system
         c = (1.0 - self.af) / (1.0 - self.am)
-        Gm = G if sysm.n_c else self._G0
-        S = kernels.iteration_matrix(M, self._C, self._K, Gm, self.gamma * h * c, self.beta * h * h * c, c)
-        lu, piv, info = _getrf(S, overwrite_a=True)
-        if info != 0 or not np.all(np.isfinite(lu)):
-            raise NewtonFailure("singular iteration matrix (a body without mass, or redundant constraints)")
-        self._lu = (lu, piv)
+        cC, cK = self.gamma * h * c, self.beta * h * h * c
+        if self.sparse:
+            A = sp.csr_matrix(M + cC * self._C + cK * self._K)
+            if sysm.n_c:
+                Gs = sp.csr_matrix(G)
+                A = sp.bmat([[A, Gs.T], [c * Gs, None]], format="csr")
+            S: Matrix = A
+        else:
+            S = kernels.iteration_matrix(M, self._C, self._K, G if sysm.n_c else self._G0, cC, cK, c)
+        try:
+            self._lu = general_solver(S, "iteration matrix")
+        except SolverError as exc:
+            raise NewtonFailure(f"singular iteration matrix (a body without mass, or redundant constraints): "
+                                f"{exc}") from None
         self._lu_h = h
         self.stats.factorizations += 1
 
@@ -161,10 +174,10 @@ class GeneralizedAlpha:
             a = a_base + c * vdot
             v = v_base + (h * g) * a
             q = sysm.retract(st.q, dq_base + (h * h * b) * a)
-            ev = sysm.evaluate(t1, q, v)
+            ev = sysm.evaluate(t1, q, v, sparse=self.sparse)
             self.stats.residual_evaluations += 1
-            r, rabs, mvmax, glmax, cabs = kernels.newton_residual(ev.M, vdot, ev.Q, ev.G if sysm.n_c else self._G0,
-                                                                  lam, ev.phi)
+            residual = kernels.newton_residual_sparse if self.sparse else kernels.newton_residual
+            r, rabs, mvmax, glmax, cabs = residual(ev.M, vdot, ev.Q, ev.G if sysm.n_c else self._G0, lam, ev.phi)
             # force scale: the last accepted state's, the contributions to Q, and the inertia and
             # constraint forces of the iterate
             fscale = max(self._f_prev, ev.force_scale, mvmax, glmax, self.f_floor)
@@ -190,7 +203,7 @@ class GeneralizedAlpha:
             if self._lu is None or abs(self._lu_h - h) > 1e-9 * h or (it == 0 and refactor_each_step):
                 self._factor(h, ev.M, ev.G)
             rhs = np.concatenate([r, ev.phi / (b * h * h)]) if sysm.n_c else r
-            dx, _ = _getrs(self._lu[0], self._lu[1], -rhs)
+            dx = self._lu(-rhs)
             vdot = vdot + dx[:n]
             if sysm.n_c:
                 lam = lam + dx[n:]
@@ -200,7 +213,7 @@ class GeneralizedAlpha:
 
     def force_scale(self, st: StepState) -> float:
         """max(|M v_dot|, |Q|, |G^T lambda|) at a state (the scale of the Newton residual)."""
-        ev = self.system.evaluate(st.t, st.q, st.v)
+        ev = self.system.evaluate(st.t, st.q, st.v, sparse=self.sparse)
         if not self.system.n_v:
             return self.f_floor
         f = max(float(np.abs(ev.M @ st.vdot).max()), ev.force_scale)

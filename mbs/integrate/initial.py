@@ -14,8 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 
 from cadfem.errors import InputError, SolverError
+from cadfem.linsolve import factorize
+from mbs.integrate.tangent_solve import sparse_wanted
 from mbs.joints.redundancy import check_redundancy
 from mbs.system.system import System
 
@@ -63,8 +66,10 @@ def _velocity_residual(system: System, t: float, q: np.ndarray, v: np.ndarray) -
 
 
 def consistent_state(system: System, t: float, q: np.ndarray, v: np.ndarray, *, check: bool = True,
-                     load_factor: float = 1.0) -> InitialState:
-    """Assembled positions, projected velocities, accelerations and multipliers at time t."""
+                     load_factor: float = 1.0, matrices: str = "auto") -> InitialState:
+    """Assembled positions, projected velocities, accelerations and multipliers at time t;
+    ``matrices`` as the integrator's (mbs.integrate.tangent_solve.MATRICES): a sparse system's
+    accelerations come from a sparse factorization of M (or of the KKT matrix)."""
     n, nc = system.n_v, system.n_c
     if nc and check:
         ev = system.evaluate(t, q, np.zeros(n))
@@ -78,7 +83,8 @@ def consistent_state(system: System, t: float, q: np.ndarray, v: np.ndarray, *, 
         dv = np.linalg.lstsq(G, res, rcond=None)[0]
         v = v - dv
         dvel = float(np.abs(dv).max())
-    ev = system.evaluate(t, q, v, load_factor=load_factor)
+    sparse = sparse_wanted(n + nc, matrices)
+    ev = system.evaluate(t, q, v, load_factor=load_factor, sparse=sparse)
     if nc:
         # one-sided (second order) so that a motion law starting at t is differentiated after t
         eps = 1e-6
@@ -86,15 +92,19 @@ def consistent_state(system: System, t: float, q: np.ndarray, v: np.ndarray, *, 
         r1 = _velocity_residual(system, t + eps, system.retract(q, eps * v), v)
         r2 = _velocity_residual(system, t + 2 * eps, system.retract(q, 2 * eps * v), v)
         gc = (-3.0 * r0 + 4.0 * r1 - r2) / (2.0 * eps)
-        A = np.block([[ev.M, ev.G.T], [ev.G, np.zeros((nc, nc))]])
+        if sparse:
+            Gs = sp.csr_matrix(ev.G)
+            A = sp.bmat([[ev.M, Gs.T], [Gs, None]], format="csr")
+        else:
+            A = np.block([[ev.M, ev.G.T], [ev.G, np.zeros((nc, nc))]])
         rhs = np.concatenate([ev.Q, -gc])
     else:
         A, rhs = ev.M, ev.Q
+    hint = "every body needs mass and the joints must be independent"
     try:
-        x = sla.solve(A, rhs)
-    except (sla.LinAlgError, ValueError) as exc:
-        raise SolverError(f"initial accelerations: singular mass/constraint matrix ({exc}); every body needs mass "
-                          "and the joints must be independent") from None
+        x = factorize(A, symmetric=not nc).solve(rhs) if sparse else sla.solve(A, rhs)
+    except (sla.LinAlgError, ValueError, SolverError) as exc:
+        raise SolverError(f"initial accelerations: singular mass/constraint matrix ({exc}); {hint}") from None
     if not np.all(np.isfinite(x)):
         raise SolverError("initial accelerations: singular mass/constraint matrix")
     return InitialState(t, q, v, x[:n], x[n:], dpos, dvel)

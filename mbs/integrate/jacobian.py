@@ -21,8 +21,13 @@ _SQRT_EPS = float(np.sqrt(np.finfo(float).eps))
 
 
 def column_colours(system: System) -> list[np.ndarray]:
-    """Groups of velocity columns that may be perturbed together (greedy distance-2 colouring)."""
+    """Groups of velocity columns that may be perturbed together (greedy distance-2 colouring).
+
+    Only bodies with velocities own residual rows: the ground, which every seat and support
+    touches, is left out of the row sets (else no two columns could share a colour)."""
     adj = system.body_adjacency()
+    moving = set(np.unique(system.v_body).tolist())
+    adj = [a & moving for a in adj]
     colours: list[list[int]] = []
     touched: list[set[int]] = []
     for j in range(system.n_v):

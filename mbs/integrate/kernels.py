@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 from mbs.jit import njit
 
@@ -33,6 +34,19 @@ def newton_residual(M: np.ndarray, vdot: np.ndarray, Q: np.ndarray, G: np.ndarra
     for k in range(nc):
         cmax = max(cmax, abs(phi[k]))
     return r, rmax, mvmax, glmax, cmax
+
+
+def newton_residual_sparse(M: sp.csr_matrix, vdot: np.ndarray, Q: np.ndarray, G: np.ndarray, lam: np.ndarray,
+                           phi: np.ndarray) -> tuple[np.ndarray, float, float, float, float]:
+    """:func:`newton_residual` for a CSR mass matrix M (numpy: the products are sparse)."""
+    mv = M @ vdot
+    gl = G.T @ lam if lam.size else np.zeros_like(mv)
+    r = mv - Q + gl
+
+    def amax(a: np.ndarray) -> float:
+        return float(np.abs(a).max()) if a.size else 0.0
+
+    return r, amax(r), amax(mv), amax(gl), amax(phi)
 
 
 @njit

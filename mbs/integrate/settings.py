@@ -20,6 +20,8 @@ class SolverSettings:
     max_newton_iterations : iterations before the step is retried (new Jacobian, then smaller step)
     jacobian : "reuse" (modified Newton: refresh when convergence slows) or "fresh" (every step)
     output_step_s : sampling of the results [s] (default: every step)
+    matrices : "auto" (sparse mass, Jacobian and iteration matrix from
+        mbs.integrate.tangent_solve.SPARSE_FROM coordinates), "dense" or "sparse"
     """
 
     step_s: float = 1e-3
@@ -34,6 +36,7 @@ class SolverSettings:
     max_newton_iterations: int = 12
     jacobian: str = "reuse"
     output_step_s: float | None = None
+    matrices: str = "auto"
 
     @property
     def h_min(self) -> float:

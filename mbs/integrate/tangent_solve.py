@@ -18,6 +18,8 @@ from collections.abc import Callable
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
+from scipy.linalg.lapack import dgetrf as _getrf
+from scipy.linalg.lapack import dgetrs as _getrs
 
 from cadfem.errors import SolverError
 from cadfem.linsolve import factorize
@@ -29,12 +31,33 @@ SPARSE_FROM = 1500
 #: squares for a singular one); beyond it, that is an error
 DENSE_FALLBACK_MAX = 6000
 
+#: the choices of a simulation's ``[solver] matrices``: from SPARSE_FROM coordinates, or always one kind
+MATRICES = ("auto", "dense", "sparse")
+
 Solve = Callable[[np.ndarray], np.ndarray]
 
 
-def sparse_wanted(n: int) -> bool:
-    """Whether a system of n coordinates gets sparse tangents."""
-    return n >= SPARSE_FROM
+def sparse_wanted(n: int, matrices: str = "auto") -> bool:
+    """Whether a system of n coordinates (velocities and multipliers) gets sparse matrices, for
+    the choice ``matrices`` (one of MATRICES)."""
+    if matrices not in MATRICES:
+        raise SolverError(f"matrices = {matrices!r}; valid: {', '.join(MATRICES)}")
+    return matrices == "sparse" or (matrices == "auto" and n >= SPARSE_FROM)
+
+
+def general_solver(A: Matrix, what: str = "iteration matrix") -> Solve:
+    """The solve b -> A^-1 b of a square, not necessarily symmetric, (n, n) matrix A factored
+    once: dense LU (LAPACK getrf), or for a CSR matrix the sparse LU of :mod:`cadfem.linsolve`
+    (PARDISO's non-symmetric type, else SuperLU). A singular A raises SolverError naming ``what``."""
+    if sp.issparse(A):
+        try:
+            return factorize(sp.csr_matrix(A), symmetric=False).solve
+        except SolverError as exc:
+            raise SolverError(f"{what}: {exc}") from None
+    lu, piv, info = _getrf(np.asfortranarray(A, dtype=np.float64), overwrite_a=True)
+    if info != 0 or not np.all(np.isfinite(lu)):
+        raise SolverError(f"{what}: singular (LAPACK getrf info {info})")
+    return lambda b: _getrs(lu, piv, b)[0]
 
 
 def symmetric_solver(K: Matrix, what: str = "tangent") -> Solve:

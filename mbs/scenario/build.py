@@ -17,6 +17,7 @@ import numpy as np
 from cadfem.errors import InputError
 from cadfem.flexbody import FlexBody, load
 from mbs.integrate.settings import SolverSettings
+from mbs.integrate.tangent_solve import MATRICES
 from mbs.joints.constraints import Constraints
 from mbs.scenario.body_files import resolve_body_file
 from mbs.scenario.build_bodies import parse_bodies
@@ -109,7 +110,8 @@ def _solver(t: Table | None) -> SolverSettings:
     if t is None:
         return SolverSettings()
     allowed = ("step_s", "rho_inf", "adaptive", "rtol", "atol", "min_step_s", "max_step_s", "newton_tol",
-               "constraint_tol_m", "max_newton_iterations", "jacobian", "output_step_s")
+               "constraint_tol_m", "max_newton_iterations", "jacobian", "output_step_s",
+               "matrices")
     t.check_keys(allowed)
     d = SolverSettings()
     s = SolverSettings(
@@ -121,6 +123,7 @@ def _solver(t: Table | None) -> SolverSettings:
         max_newton_iterations=t.int("max_newton_iterations", d.max_newton_iterations, lo=1),
         jacobian=t.str("jacobian", d.jacobian, ("reuse", "fresh")),
         output_step_s=t.opt_float("output_step_s", positive=True),
+        matrices=t.str("matrices", d.matrices, MATRICES),
     )
     if s.min_step_s is not None and s.min_step_s > s.step_s:
         raise t.err("min_step_s", f"{s.min_step_s} is larger than step_s = {s.step_s}")

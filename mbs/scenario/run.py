@@ -178,7 +178,7 @@ def simulate(sc: Scenario, out_dir: Path | None, *, animate: bool = False) -> Si
 def _initial(sc: Scenario, v0: np.ndarray) -> InitialState:
     """The consistent initial state; an assembly error names the scenario file."""
     try:
-        return consistent_state(sc.system, sc.t0, sc.q0, v0)
+        return consistent_state(sc.system, sc.t0, sc.q0, v0, matrices=sc.settings.matrices)
     except InputError as exc:
         raise InputError(f"{sc.source or sc.name}: {exc}") from None
 

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from mbs.bodies.base import BodyGroup
 from mbs.bodies.markers import MarkerStates
@@ -31,11 +32,12 @@ from mbs.joints.constraints import Constraints
 class Evaluation:
     """Everything one residual evaluation produces.
 
-    M (n_v, n_v) [kg, kg m, kg m^2 per coordinate], None where evaluated without it; Q (n_v,)
+    M (n_v, n_v) [kg, kg m, kg m^2 per coordinate] (CSR where evaluated ``sparse``), None where
+    evaluated without it; Q (n_v,)
     generalized forces; phi (n_c,); G (n_c, n_v) or None; ms the marker states.
     """
 
-    M: np.ndarray | None
+    M: np.ndarray | sp.csr_matrix | None
     Q: np.ndarray
     phi: np.ndarray
     G: np.ndarray | None
@@ -83,6 +85,8 @@ class System:
         self.v_body = np.concatenate([body_start[gi] + g.body_of_v for gi, g in enumerate(self.groups)]
                                      ).astype(np.int64) if self.n_v else np.zeros(0, np.int64)
         self._M_built: np.ndarray | None = None  # the constant part of M, made at its first use
+        self._Ms_const: list[sp.csr_matrix | None] | None = None  # per group: its constant CSR mass block
+        self._Ms_built: sp.csr_matrix | None = None  # the sparse M of a system whose mass is constant
         self._var_groups = [(g, qs, vs) for g, qs, vs in zip(self.groups, self.q_slices, self.v_slices)
                             if g.nv and not g.mass_constant]
         self._ms = MarkerStates.empty(self.n_markers, self.width)
@@ -138,8 +142,34 @@ class System:
             self._M_built = M
         return self._M_built
 
-    def mass(self, q: np.ndarray) -> np.ndarray:
-        """(n_v, n_v) system mass matrix."""
+    def _sparse_mass(self, q: np.ndarray, computed: dict[int, np.ndarray] | None = None) -> sp.csr_matrix:
+        """(n_v, n_v) CSR system mass matrix, block diagonal by group: the constant blocks made
+        once, those of the groups whose mass varies taken from ``computed`` (group index ->
+        dense block) or evaluated at q."""
+        if self._Ms_built is not None:
+            return self._Ms_built
+        if self._Ms_const is None:
+            self._Ms_const = [g.mass_sparse(np.zeros(g.nq)) if g.nv and g.mass_constant else None
+                              for g in self.groups]
+        blocks = []
+        for gi, (g, qs) in enumerate(zip(self.groups, self.q_slices)):
+            if not g.nv:
+                continue
+            const = self._Ms_const[gi]
+            if const is not None:
+                blocks.append(const)
+            else:
+                blk = computed.get(gi) if computed is not None else None
+                blocks.append(sp.csr_matrix(g.mass(q[qs]) if blk is None else blk))
+        M = sp.block_diag(blocks, format="csr") if blocks else sp.csr_matrix((self.n_v, self.n_v))
+        if not self._var_groups:
+            self._Ms_built = M
+        return M
+
+    def mass(self, q: np.ndarray, sparse: bool = False) -> np.ndarray | sp.csr_matrix:
+        """(n_v, n_v) system mass matrix (``sparse``: CSR)."""
+        if sparse:
+            return self._sparse_mass(q)
         if not self._var_groups:
             return self._M_const
         M = self._M_const.copy()
@@ -183,20 +213,27 @@ class System:
         return Q
 
     def evaluate(self, t: float, q: np.ndarray, v: np.ndarray, jacobian: bool = True,
-                 load_factor: float = 1.0, mass: bool = True) -> Evaluation:
-        """M, Q, Phi and G at (t, q, v); ``mass=False`` leaves M out (None: the statics). The marker
-        states of the result live in a workspace that the next call overwrites."""
+                 load_factor: float = 1.0, mass: bool = True, sparse: bool = False) -> Evaluation:
+        """M, Q, Phi and G at (t, q, v); ``mass=False`` leaves M out (None: the statics),
+        ``sparse`` gives M as CSR (never the dense n_v^2 array). The marker states of the result
+        live in a workspace that the next call overwrites."""
         ms = self._fill_markers(self._ms, q, v)
         Q = np.empty(self.n_v)
-        M = None if not mass else self._M_const.copy() if self._var_groups else self._M_const
+        dense = mass and not sparse
+        M = None if not dense else self._M_const.copy() if self._var_groups else self._M_const
+        blocks: dict[int, np.ndarray] = {}
         g_vec = self.gravity * load_factor
-        for g, qs, vs in zip(self.groups, self.q_slices, self.v_slices):
+        for gi, (g, qs, vs) in enumerate(zip(self.groups, self.q_slices, self.v_slices)):
             if not g.nv:
                 continue
             if g.mass_constant or not mass:
                 Q[vs] = g.forces(t, q[qs], v[vs], g_vec)
-            else:
+            elif dense:
                 M[vs, vs], Q[vs] = g.mass_and_forces(t, q[qs], v[vs], g_vec)
+            else:
+                blocks[gi], Q[vs] = g.mass_and_forces(t, q[qs], v[vs], g_vec)
+        if mass and sparse:
+            M = self._sparse_mass(q, blocks)
         scale = float(np.abs(Q).max()) if self.n_v else 0.0
         for fs in self.force_sets:
             f = fs.generalized_forces(t, ms, v, self.n_v, load_factor)
@@ -206,9 +243,9 @@ class System:
         return Evaluation(M, Q, phi, G, ms, scale)
 
     def dynamic_residual(self, t: float, q: np.ndarray, v: np.ndarray, vdot: np.ndarray, lam: np.ndarray,
-                         load_factor: float = 1.0) -> np.ndarray:
-        """(n_v,) r = M(q) v_dot - Q(t, q, v) + G(q)^T lambda."""
-        ev = self.evaluate(t, q, v, jacobian=self.n_c > 0, load_factor=load_factor)
+                         load_factor: float = 1.0, sparse: bool = False) -> np.ndarray:
+        """(n_v,) r = M(q) v_dot - Q(t, q, v) + G(q)^T lambda (``sparse``: M as CSR)."""
+        ev = self.evaluate(t, q, v, jacobian=self.n_c > 0, load_factor=load_factor, sparse=sparse)
         r = ev.M @ vdot - ev.Q
         if self.n_c:
             r += ev.G.T @ lam
