@@ -679,3 +679,30 @@ def test_rail_from_cells_in_time_lands_on_the_static_solution(short_track_body):
     a, b = runs["dense"], runs["sparse"]
     assert np.array_equal(a.t, b.t)
     assert np.abs(a.line - b.line).max() <= 1e-6 * static.max()
+
+
+def test_craig_bampton_cells_keep_the_statics_and_converge_in_time(short_track_body):
+    """Fixed-interface modes in the 1-seat cells (``cell_modes``, Craig-Bampton): the loads and
+    seats act at interfaces, where the modes vanish, so the static line is the Guyan cells' to
+    round-off (measured 1e-14 mm). In time (the step load, 4 ms at 0.05 ms) they add the cells'
+    inner flexibility: against 12 modes the loaded head differs by 0.0124 mm with none (1 % of its
+    1.28 mm peak) and by 0.0055 mm with 6: the response converges as modes are added."""
+    from mbs.analyses.track_dynamics import step_load_run
+    from mbs.analyses.track_section import head_line, solve_track_section
+
+    kw = {"lateral_stiffness_N_per_m": LUMPED, "seats": 7, "body_cache": short_track_body.parent, "cells": 1}
+    static, moving = {}, {}
+    for modes in (0, 6, 12):
+        ts = solve_track_section("typical-C", "skl21", "zw700", cell_modes=modes, **kw)
+        assert ts.sol.system.n_v == 7 * (66 + modes)
+        static[modes] = head_line(ts)
+        moving[modes] = step_load_run(ts, 0.004, 5e-5, rho_inf=0.9).line[:, ts.wheels[0] - 1]
+    for modes in (6, 12):
+        assert np.abs(static[modes] - static[0]).max() <= 1e-12
+    err = {m: float(np.abs(moving[m] - moving[12]).max()) for m in (0, 6)}
+    peak = float(moving[12].max())
+    assert peak > 1.2 * static[0].max()
+    assert 1e-3 * peak < err[0] <= 2e-2 * peak and err[6] < 0.6 * err[0]
+    with pytest.raises(InputError, match="cell_modes"):
+        solve_track_section("typical-C", "skl21", "zw700", cell_modes=4, lateral_stiffness_N_per_m=LUMPED,
+                            body_file=short_track_body)

@@ -69,6 +69,8 @@ from mbs.track.sleeper_recipe import CANT_RANGE
 from mbs.track.sleepers import cant_angle, cant_axes, rail_placement
 
 SCENARIOS = tuple(TRACK_CONTACT_FORCES)
+#: most fixed-interface modes of a rail cell (``cell_modes``)
+MAX_CELL_MODES = 60
 
 #: the foot strips of every seat in rail_long.toml's ``track_strips`` set, gauge side first
 STRIP_POINTS = ("strip_a", "strip_b", "strip_c", "strip_d")
@@ -174,16 +176,17 @@ def wheel_seats(x: np.ndarray, wheelbase_m: float, where: str) -> tuple[int, int
 
 
 def cell_track_body(setup: Any, per_cell: int, body_cache: Path | None = None, seats: int = N_SEATS,
-                    spacing_m: float = SEAT_SPACING_M) -> tuple[str, RailCells, Path, np.ndarray]:
+                    spacing_m: float = SEAT_SPACING_M, modes: int = 0) -> tuple[str, RailCells, Path, np.ndarray]:
     """(seat support, the cells, the cell body file, x of all seats [m]) of a section built from
-    cells of ``per_cell`` seats (mbs/track/rail_cells.py), the cell made once into the body cache."""
+    cells of ``per_cell`` seats (mbs/track/rail_cells.py), the cell made once into the body cache
+    with ``modes`` fixed-interface modes (0: Guyan)."""
     check_seats(seats, cells=True)
     support = track_support(setup.recipe)
     cells = RailCells(seats, per_cell, spacing_m)
     layout = spacing_recipe(spacing_m, body_cache)
     # the layout's interfaces: the foot strips, or the recipe's default set (rbe2 seats)
     itf = STRIP_BODY_ARGS[1] if support == "strips" else tomllib.loads(layout.read_text())["interfaces"]["default"]
-    body = rail_body(cell_recipe(layout, body_cache), body_cache, cell_body_args(per_cell, spacing_m, itf))
+    body = rail_body(cell_recipe(layout, body_cache), body_cache, cell_body_args(per_cell, spacing_m, itf, modes))
     pts = interface_points(body)
     check_joint_twins(pts, cells.cell_length_m, str(body))
     missing = [f"head_{j}" for j in range(1, per_cell + 1) if f"head_{j}" not in pts]
@@ -236,11 +239,14 @@ def solve_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffnes
                         body_cache: Path | None = None, results_dir: Path | None = None,
                         recipe: FasteningRecipe | None = None, cant_1_in: float = 0.0, seats: int = N_SEATS,
                         seat_spacing_m: float = SEAT_SPACING_M, wheelbase_m: float = BOGIE_WHEELBASE_M,
-                        cells: int | None = None) -> TrackSection:
+                        cells: int | None = None, cell_modes: int = 0) -> TrackSection:
     """The static solution of the long rail section.
 
     cells : build the rail from cells of this many seats joined at their end sections
         (mbs/track/rail_cells.py; a divisor of ``seats``); None: one body of the whole section
+    cell_modes : fixed-interface modes of each cell (Craig-Bampton, for a section run in time:
+        mbs/analyses/track_dynamics.py); 0, the default, is Guyan. The statics do not change with
+        them (the loads and seats act at interfaces, where the modes vanish)
 
     wheelbase_m : the two wheels stand above the seats 2 k apart whose distance is nearest to it
         (default the assumed 2.5 m bogie: 2.4 m at 0.6 m); ``loads.wheel_x_m`` says where
@@ -256,6 +262,9 @@ def solve_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffnes
     """
     if scenario not in SCENARIOS:
         raise InputError(f"unknown scenario {scenario!r}; valid scenarios: {', '.join(SCENARIOS)}")
+    if not (isinstance(cell_modes, int) and 0 <= cell_modes <= MAX_CELL_MODES) or (cell_modes and cells is None):
+        raise InputError(f"cell_modes = {cell_modes!r}: give a whole number 0..{MAX_CELL_MODES}, and only for a "
+                         "rail of cells (cells = P)")
     setup = fastening_setup(clamp, pad, lateral_stiffness_N_per_m=lateral_stiffness_N_per_m, preload_N=preload_N,
                             pad_factor=pad_factor, results_dir=results_dir, recipe=recipe)
     lo, hi = WHEELBASE_RANGE_M
@@ -271,7 +280,7 @@ def solve_track_section(scenario: str, clamp: str, pad: str, *, lateral_stiffnes
     else:
         if body_file is not None:
             raise InputError("cells: the cell body is made from the seat layout; give no body file")
-        support, chain, body, x = cell_track_body(setup, cells, body_cache, seats, seat_spacing_m)
+        support, chain, body, x = cell_track_body(setup, cells, body_cache, seats, seat_spacing_m, cell_modes)
         wheels = wheel_seats(x, wheelbase_m, f"{seats} seats in cells of {cells}")
         placed = chain.scenario(body, cant_axes(cant), foot)
     n = x.size

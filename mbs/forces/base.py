@@ -58,6 +58,11 @@ class ForceSet(ABC):
         """Potential energy [J] of the conservative part (0 for non-conservative sets)."""
         return 0.0
 
+    def roundoff(self, ms: MarkerStates) -> float:
+        """Round-off [N] of the set's forces at ms: eps * stiffness * the global size of the
+        positions it differences (0: soft elements, whose round-off is far below any tolerance)."""
+        return 0.0
+
     @property
     def conservative(self) -> bool:
         """True when the set does no net work over a closed path (no damping, no time dependence)."""

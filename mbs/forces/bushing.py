@@ -79,6 +79,16 @@ class Bushings(ForceSet):
         f = self._force(m, mdot, load_factor)
         return kernels.scatter_forces(f, ga, gb, ms.cols, self.ia, self.ib, n_v, -1.0)
 
+    def roundoff(self, ms: MarkerStates) -> float:
+        """eps * k * |x| [N]: the translation measure differences two global marker positions, so a
+        stiff bushing (a 1e10 N/m cell joint) hundreds of metres from the origin carries a force
+        round-off of about 1e-3 N however close the positions are."""
+        if not self.n:
+            return 0.0
+        k = np.abs(self.K[:, :3, :3]).max(axis=(1, 2))
+        reach = np.maximum(np.abs(ms.pos[self.ia]).max(axis=1), np.abs(ms.pos[self.ib]).max(axis=1))
+        return float(np.finfo(float).eps * np.max(k * reach))
+
     def tangent(self, ms: MarkerStates, n_v: int, sparse: bool = False) -> np.ndarray | sp.csr_matrix:
         """(n_v, n_v) the stiffness part of -dQ/dv, sum G^T K G (G = dm/dv on both markers' columns;
         the curvature of the measures times the forces is left out, so it is exact where the

@@ -18,6 +18,9 @@ factored by a sparse LU (docs/mbs.md "Sparse dynamics"): a long track's coupling
 step costs about n instead of n^3. Step-size control: a step whose Newton
 iteration fails is retried with h/4; with ``adaptive`` the local error estimate
 ``(beta - 1/6) h^2 (a_{n+1} - a_n)`` picks the next step (and rejects steps above tolerance).
+The Newton tolerance is never below ROUNDOFF_FACTOR times the force elements' round-off
+(``ForceSet.roundoff``): stiff elements far from the origin (a long track's cell joints) hold
+the residual above a relative tolerance however close the iterate is.
 """
 
 from __future__ import annotations
@@ -41,6 +44,8 @@ from mbs.system.system import System
 #: fresh one counts as diverging
 RATE_REFRESH = 0.1
 RATE_FAIL = 0.9
+#: the Newton residual's floor in units of the largest force round-off of one element
+ROUNDOFF_FACTOR = 16.0
 
 
 @dataclass(frozen=True)
@@ -181,7 +186,9 @@ class GeneralizedAlpha:
             # force scale: the last accepted state's, the contributions to Q, and the inertia and
             # constraint forces of the iterate
             fscale = max(self._f_prev, ev.force_scale, mvmax, glmax, self.f_floor)
-            err = max(rabs / (s.newton_tol * fscale), cabs / s.constraint_tol_m)
+            # the residual cannot fall below the force elements' round-off (stiff elements far
+            # from the origin: ForceSet.roundoff), a few of which add into one coordinate
+            err = max(rabs / max(s.newton_tol * fscale, ROUNDOFF_FACTOR * ev.roundoff), cabs / s.constraint_tol_m)
             self.last_errors.append(err)
             if not math.isfinite(err):
                 raise NewtonFailure(f"non-finite residual at t = {t1:.6g} s")

@@ -43,6 +43,7 @@ class Evaluation:
     G: np.ndarray | None
     ms: MarkerStates
     force_scale: float = 0.0  # largest |contribution| to Q (body terms, each force set): the round-off scale
+    roundoff: float = 0.0  # largest force round-off of a force set (ForceSet.roundoff) [N]
 
 
 class System:
@@ -235,12 +236,14 @@ class System:
         if mass and sparse:
             M = self._sparse_mass(q, blocks)
         scale = float(np.abs(Q).max()) if self.n_v else 0.0
+        roundoff = 0.0
         for fs in self.force_sets:
             f = fs.generalized_forces(t, ms, v, self.n_v, load_factor)
             scale = max(scale, float(np.abs(f).max()) if self.n_v else 0.0)
+            roundoff = max(roundoff, fs.roundoff(ms))
             Q += f
         phi, G = self.constraints.evaluate(t, ms, self.n_v, jacobian)
-        return Evaluation(M, Q, phi, G, ms, scale)
+        return Evaluation(M, Q, phi, G, ms, scale, roundoff)
 
     def dynamic_residual(self, t: float, q: np.ndarray, v: np.ndarray, vdot: np.ndarray, lam: np.ndarray,
                          load_factor: float = 1.0, sparse: bool = False) -> np.ndarray:

@@ -28,6 +28,7 @@ from mbs.bodies.markers import MarkerStates
 from mbs.forces.tangent import Matrix
 from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.linear_tangent import static_tangent
+from mbs.integrate.settings import step_at_roundoff
 from mbs.integrate.static import static_equilibrium
 from mbs.integrate.tangent_solve import Solve, sparse_wanted, symmetric_solver
 from mbs.scenario.build import scenario_from_dict
@@ -133,8 +134,6 @@ SERIAL_BLAS_BELOW = 2000
 MARKER_CACHE = 6
 #: most load applications of a repeated loading (solve_rail_on_seats ``cycles``)
 MAX_CYCLES = 1000
-#: Newton steps below this share of the coordinates' and marker positions' size end a stage (round-off level)
-STEP_TOL = 1e-13
 #: a kept tangent factorization is renewed where an iteration leaves more than this share of the
 #: residual (its convergence no longer fast); 0 renews it at every iteration (full Newton)
 REFRESH_RATIO = 0.25
@@ -186,13 +185,8 @@ def _static(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, *
                 break
             qt = system.retract(qt, dx)
             total += 1
-            reach = max(float(np.abs(qt).max()), float(np.abs(ev.ms.pos).max()) if system.n_markers else 0.0)
-            if np.abs(dx).max() <= STEP_TOL * (1.0 + reach):
-                # the step is at round-off: a stiff element (a 1e12 N/m bearing, a 1e10 N/m cell
-                # joint) keeps the force residual above tol * scale by eps * k * |position| however
-                # close q is; the positions it measures are the markers' global ones (hundreds of
-                # metres along a long rail), so their size sets the round-off of the step
-                ok = True
+            if step_at_roundoff(dx, qt, ev.ms.pos):
+                ok = True  # the residual cannot fall further (mbs.integrate.settings.step_at_roundoff)
                 break
         if ok:
             q, t_done = qt, t

@@ -69,11 +69,13 @@ def cell_recipe(layout_recipe: Path, folder: Path | None = None) -> Path:
     return write_recipe(text, f"{Path(layout_recipe).stem}_cell.toml", folder)
 
 
-def cell_body_args(per_cell: int, spacing_m: float, interface_set: str) -> tuple[str, ...]:
+def cell_body_args(per_cell: int, spacing_m: float, interface_set: str, modes: int = 0) -> tuple[str, ...]:
     """``pipeline.py reduce`` arguments of a cell: its interfaces (the layout's set ``interface_set``
-    plus the end sections) and its length P s."""
+    plus the end sections), its length P s, and (``modes`` > 0) its fixed-interface modes (Craig-
+    Bampton; 0: Guyan, the interfaces only, which is exact for the statics)."""
     sets = ",".join([interface_set, *end_interfaces()])
-    return ("--interfaces", sets, "--length", f"{per_cell * spacing_m:.10g}")
+    extra = ("--modes", str(int(modes))) if modes else ()
+    return ("--interfaces", sets, "--length", f"{per_cell * spacing_m:.10g}", *extra)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,93 @@
+"""Long rail in time: the cost of a generalized-alpha step against the length, dense and sparse.
+
+The section of ``pipeline.py track-section --cells 1`` (mbs/analyses/track_section.py) with its
+wheel loads put on suddenly on the installed rail (mbs/analyses/track_dynamics.py), integrated
+for a few steps with the integrator's matrices forced dense or sparse (``[solver] matrices``),
+each case in a fresh process so that its peak memory is its own:
+
+    python bench/track_dynamics.py [--seats 21,61,121,241] [--modes sparse,dense] [--dense-max 121]
+                                   [--steps 20] [--step-ms 0.1] [--scenario typical-C]
+                                   [--clamp skl21] [--pad zw700] [--components DIR]
+
+Prints seats, coordinates, steps, Newton iterations, Jacobians, residual evaluations, the time of
+the static solution and of the steps (and per step), peak memory, and the loaded seat's head at
+the last step: the same dense and sparse (the same Newton iteration, factored another way).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+# the repository root first: bench/mbs.py would shadow the mbs package
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+from frozen_components import add_components_arg, use_components
+
+
+def one_case(seats: int, mode: str, steps: int, step_s: float, scenario: str, clamp: str, pad: str) -> dict:
+    """One section in this process (the child's work): the summary figures."""
+    from mbs.analyses.track_dynamics import step_load_run
+    from mbs.analyses.track_section import solve_track_section
+
+    t0 = time.perf_counter()
+    ts = solve_track_section(scenario, clamp, pad, seats=seats, cells=1)
+    t_static = time.perf_counter() - t0
+    run = step_load_run(ts, steps * step_s, step_s, matrices=mode)
+    st = run.stats
+    return {"seats": seats, "mode": mode, "n_v": ts.sol.system.n_v, "steps": st.steps,
+            "newton": st.newton_iterations, "jacobians": st.jacobian_evaluations,
+            "residuals": st.residual_evaluations, "static_s": t_static, "dynamic_s": run.wall_s,
+            "peak_GB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
+            "head_mm": float(run.line[-1, ts.wheels[0] - 1] * 1e3)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seats", default="21,61,121,241")
+    ap.add_argument("--modes", default="sparse,dense")
+    ap.add_argument("--dense-max", type=int, default=121)
+    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--step-ms", type=float, default=0.1)
+    ap.add_argument("--scenario", default="typical-C")
+    ap.add_argument("--clamp", default="skl21")
+    ap.add_argument("--pad", default="zw700")
+    ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
+    add_components_arg(ap)
+    args = ap.parse_args()
+    use_components(args.components)
+    if args.child:
+        seats, mode = args.child.split(":")
+        print(json.dumps(one_case(int(seats), mode, args.steps, args.step_ms * 1e-3, args.scenario, args.clamp,
+                                  args.pad)))
+        return
+    print(f"{args.scenario} {args.clamp} {args.pad}, 1-seat cells, {args.steps} steps of {args.step_ms:g} ms "
+          "from the installed rail, loads on at t = 0")
+    print(f"{'seats':>6} {'mode':>6} {'coords':>7} {'steps':>5} {'newton':>6} {'jac':>4} {'resid':>6} "
+          f"{'static s':>8} {'steps s':>8} {'s/step':>7} {'peak GB':>8} {'head mm':>10}")
+    for seats in (int(s) for s in args.seats.split(",")):
+        for mode in args.modes.split(","):
+            if mode == "dense" and seats > args.dense_max:
+                continue
+            cmd = [sys.executable, __file__, "--child", f"{seats}:{mode}", "--steps", str(args.steps),
+                   "--step-ms", str(args.step_ms), "--scenario", args.scenario, "--clamp", args.clamp,
+                   "--pad", args.pad]
+            if args.components is not None:
+                cmd += ["--components", str(args.components)]
+            res = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, check=False)
+            if res.returncode != 0:
+                print(f"{seats:>6} {mode:>6} failed: {res.stderr.strip().splitlines()[-1:]}")
+                continue
+            r = json.loads(res.stdout.strip().splitlines()[-1])
+            print(f"{r['seats']:>6} {mode:>6} {r['n_v']:>7} {r['steps']:>5} {r['newton']:>6} {r['jacobians']:>4} "
+                  f"{r['residuals']:>6} {r['static_s']:>8.1f} {r['dynamic_s']:>8.1f} "
+                  f"{r['dynamic_s'] / max(r['steps'], 1):>7.3f} {r['peak_GB']:>8.2f} {r['head_mm']:>10.6f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
