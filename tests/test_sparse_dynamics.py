@@ -143,3 +143,37 @@ def test_general_solver_dense_and_sparse_agree_and_name_a_singular_matrix() -> N
     for M in (S, sp.csr_matrix(S)):
         with pytest.raises(SolverError, match="the test matrix"):
             general_solver(M, "the test matrix")
+
+
+def _far_pair(x0: float) -> dict:
+    """Two 10 kg blocks at x0 [m] joined by a stiff bushing (1e10 N/m, a cell joint's), the first
+    on a soft bushing to the ground, the second pushed along y at 1 mm/s."""
+    stiff = [1e10] * 6
+    soft = [1e5, 1e5, 1e5, 1e3, 1e3, 1e3]
+    blocks = {f"b{i}": {"type": "rigid", "mass_kg": 10.0, "inertia_kg_m2": [0.1, 0.1, 0.1],
+                        "position_m": [x0 + i, 0.0, 0.0], "velocity_m_s": [0.0, 1e-3 * i, 0.0],
+                        "markers": {"end": [0.5 - i, 0.0, 0.0]}} for i in range(2)}
+    return {"scenario": {"name": "far", "t_end_s": 0.002}, "solver": {"step_s": 1e-4, "rho_inf": 0.8},
+            "gravity": {"vector_m_s2": [0.0, 0.0, 0.0]}, "bodies": blocks,
+            "ground": {"markers": {"g": {"position_m": [x0, 0.0, 0.0]}}},
+            "forces": {"bed": {"type": "bushing", "a": "ground.g", "b": "b0.end", "stiffness": soft},
+                       "joint": {"type": "bushing", "a": "b0.end", "b": "b1.end", "stiffness": stiff}}}
+
+
+def test_stiff_joint_far_from_the_origin_does_not_stall_newton(tmp_path: Path) -> None:
+    """A 1e10 N/m joint 600 m out differences two positions of 600 m: its force carries a round-off
+    of eps k |x| = 1.3e-3 N (ForceSet.roundoff), above the relative Newton tolerance of this gentle
+    motion (1e-8 of some 200 N). Newton's tolerance is floored at 16 such round-offs: the 20 steps
+    take 20 iterations and one Jacobian. Without the floor (measured here, ROUNDOFF_FACTOR = 0)
+    they took 1076 iterations, 83 Jacobians and 49 rejected steps. The pair moves as the same pair
+    at the origin does (relative to its start) within 1e-9 m."""
+    far = scenario_from_dict(_far_pair(600.0), tmp_path, "far")
+    ms = far.system.marker_states(far.q0, far.v0)
+    joint = next(fs for fs in far.system.force_sets if fs.kind == "bushing" and fs.K.max() > 1e9)
+    assert joint.roundoff(ms) == pytest.approx(np.finfo(float).eps * 1e10 * 600.5, rel=1e-12)
+    rep = simulate(far, None)
+    assert rep.stats.rejected_steps == 0 and rep.stats.jacobian_evaluations == 1
+    near = simulate(scenario_from_dict(_far_pair(0.0), tmp_path, "near"), None)
+    pos = [0, 1, 2, 7, 8, 9]  # both blocks' positions (q = [R, e] per rigid body)
+    dq_far, dq_near = (r.results.q[:, pos] - r.results.q[0, pos] for r in (rep, near))
+    assert np.abs(dq_near).max() > 1e-6 and np.abs(dq_far - dq_near).max() <= 1e-9
