@@ -18,9 +18,7 @@ above ``--dense-max`` seats are skipped (their n^2 memory and n^3 time).
 from __future__ import annotations
 
 import argparse
-import json
 import resource
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -28,7 +26,7 @@ from pathlib import Path
 # the repository root first: bench/mbs.py would shadow the mbs package
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-from frozen_components import add_components_arg, use_components
+from length_cases import add_case_args, cases, child_output, parse, run_case
 
 
 def one_case(seats: int, mode: str, per_cell: int, scenario: str, clamp: str, pad: str) -> dict:
@@ -48,39 +46,22 @@ def one_case(seats: int, mode: str, per_cell: int, scenario: str, clamp: str, pa
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--seats", default="21,61,241,1001,2500")
-    ap.add_argument("--modes", default="sparse,dense")
+    add_case_args(ap, "21,61,241,1001,2500")
     ap.add_argument("--per-cell", type=int, default=1)
-    ap.add_argument("--dense-max", type=int, default=121)
-    ap.add_argument("--scenario", default="typical-C")
-    ap.add_argument("--clamp", default="skl21")
-    ap.add_argument("--pad", default="zw700")
-    ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
-    add_components_arg(ap)
-    args = ap.parse_args()
-    use_components(args.components)
-    if args.child:
-        seats, mode = args.child.split(":")
-        print(json.dumps(one_case(int(seats), mode, args.per_cell, args.scenario, args.clamp, args.pad)))
+    args, child = parse(ap)
+    if child:
+        child_output(one_case(*child, args.per_cell, args.scenario, args.clamp, args.pad))
         return
     print(f"{args.scenario} {args.clamp} {args.pad}, cells of {args.per_cell} seat(s)")
     print(f"{'seats':>6} {'length m':>9} {'mode':>6} {'coords':>7} {'iter':>5} {'time s':>8} {'peak GB':>8} "
           f"{'head mm':>9}")
-    for seats in (int(s) for s in args.seats.split(",")):
-        for mode in args.modes.split(","):
-            if mode == "dense" and seats > args.dense_max:
-                continue
-            cmd = [sys.executable, __file__, "--child", f"{seats}:{mode}", "--per-cell", str(args.per_cell),
-                   "--scenario", args.scenario, "--clamp", args.clamp, "--pad", args.pad]
-            if args.components is not None:
-                cmd += ["--components", str(args.components)]
-            res = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, check=False)
-            if res.returncode != 0:
-                print(f"{seats:>6} {mode:>6} failed: {res.stderr.strip().splitlines()[-1:]}")
-                continue
-            r = json.loads(res.stdout.strip().splitlines()[-1])
-            print(f"{r['seats']:>6} {r['length_m']:>9.1f} {mode:>6} {r['n_v']:>7} {r['iterations']:>5} "
-                  f"{r['seconds']:>8.1f} {r['peak_GB']:>8.2f} {r['head_mm']:>9.6f}", flush=True)
+    for seats, mode in cases(args):
+        r = run_case(__file__, seats, mode, args, ["--per-cell", str(args.per_cell)])
+        if isinstance(r, str):
+            print(f"{seats:>6} {mode:>6} {r}")
+            continue
+        print(f"{r['seats']:>6} {r['length_m']:>9.1f} {mode:>6} {r['n_v']:>7} {r['iterations']:>5} "
+              f"{r['seconds']:>8.1f} {r['peak_GB']:>8.2f} {r['head_mm']:>9.6f}", flush=True)
 
 
 if __name__ == "__main__":

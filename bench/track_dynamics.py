@@ -17,9 +17,7 @@ the last step: the same dense and sparse (the same Newton iteration, factored an
 from __future__ import annotations
 
 import argparse
-import json
 import resource
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -27,7 +25,7 @@ from pathlib import Path
 # the repository root first: bench/mbs.py would shadow the mbs package
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-from frozen_components import add_components_arg, use_components
+from length_cases import add_case_args, cases, child_output, parse, run_case
 
 
 def one_case(seats: int, mode: str, steps: int, step_s: float, scenario: str, clamp: str, pad: str) -> dict:
@@ -49,44 +47,25 @@ def one_case(seats: int, mode: str, steps: int, step_s: float, scenario: str, cl
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--seats", default="21,61,121,241")
-    ap.add_argument("--modes", default="sparse,dense")
-    ap.add_argument("--dense-max", type=int, default=121)
+    add_case_args(ap, "21,61,121,241")
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--step-ms", type=float, default=0.1)
-    ap.add_argument("--scenario", default="typical-C")
-    ap.add_argument("--clamp", default="skl21")
-    ap.add_argument("--pad", default="zw700")
-    ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
-    add_components_arg(ap)
-    args = ap.parse_args()
-    use_components(args.components)
-    if args.child:
-        seats, mode = args.child.split(":")
-        print(json.dumps(one_case(int(seats), mode, args.steps, args.step_ms * 1e-3, args.scenario, args.clamp,
-                                  args.pad)))
+    args, child = parse(ap)
+    if child:
+        child_output(one_case(*child, args.steps, args.step_ms * 1e-3, args.scenario, args.clamp, args.pad))
         return
     print(f"{args.scenario} {args.clamp} {args.pad}, 1-seat cells, {args.steps} steps of {args.step_ms:g} ms "
           "from the installed rail, loads on at t = 0")
     print(f"{'seats':>6} {'mode':>6} {'coords':>7} {'steps':>5} {'newton':>6} {'jac':>4} {'resid':>6} "
           f"{'static s':>8} {'steps s':>8} {'s/step':>7} {'peak GB':>8} {'head mm':>10}")
-    for seats in (int(s) for s in args.seats.split(",")):
-        for mode in args.modes.split(","):
-            if mode == "dense" and seats > args.dense_max:
-                continue
-            cmd = [sys.executable, __file__, "--child", f"{seats}:{mode}", "--steps", str(args.steps),
-                   "--step-ms", str(args.step_ms), "--scenario", args.scenario, "--clamp", args.clamp,
-                   "--pad", args.pad]
-            if args.components is not None:
-                cmd += ["--components", str(args.components)]
-            res = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, check=False)
-            if res.returncode != 0:
-                print(f"{seats:>6} {mode:>6} failed: {res.stderr.strip().splitlines()[-1:]}")
-                continue
-            r = json.loads(res.stdout.strip().splitlines()[-1])
-            print(f"{r['seats']:>6} {mode:>6} {r['n_v']:>7} {r['steps']:>5} {r['newton']:>6} {r['jacobians']:>4} "
-                  f"{r['residuals']:>6} {r['static_s']:>8.1f} {r['dynamic_s']:>8.1f} "
-                  f"{r['dynamic_s'] / max(r['steps'], 1):>7.3f} {r['peak_GB']:>8.2f} {r['head_mm']:>10.6f}", flush=True)
+    for seats, mode in cases(args):
+        r = run_case(__file__, seats, mode, args, ["--steps", str(args.steps), "--step-ms", str(args.step_ms)])
+        if isinstance(r, str):
+            print(f"{seats:>6} {mode:>6} {r}")
+            continue
+        print(f"{r['seats']:>6} {mode:>6} {r['n_v']:>7} {r['steps']:>5} {r['newton']:>6} {r['jacobians']:>4} "
+              f"{r['residuals']:>6} {r['static_s']:>8.1f} {r['dynamic_s']:>8.1f} "
+              f"{r['dynamic_s'] / max(r['steps'], 1):>7.3f} {r['peak_GB']:>8.2f} {r['head_mm']:>10.6f}", flush=True)
 
 
 if __name__ == "__main__":
