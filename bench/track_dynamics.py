@@ -6,7 +6,7 @@ for a few steps with the integrator's matrices forced dense or sparse (``[solver
 each case in a fresh process so that its peak memory is its own:
 
     python bench/track_dynamics.py [--seats 21,61,121,241] [--modes sparse,dense] [--dense-max 121]
-                                   [--steps 20] [--step-ms 0.1] [--scenario typical-C]
+                                   [--steps 20] [--step-ms 0.1] [--jacobian analytic|fd] [--scenario typical-C]
                                    [--clamp skl21] [--pad zw700] [--components DIR]
 
 Prints seats, coordinates, steps, Newton iterations, Jacobians, residual evaluations, the time of
@@ -28,7 +28,8 @@ sys.path.insert(0, str(ROOT))
 from length_cases import add_case_args, cases, child_output, parse, run_case
 
 
-def one_case(seats: int, mode: str, steps: int, step_s: float, scenario: str, clamp: str, pad: str) -> dict:
+def one_case(seats: int, mode: str, steps: int, step_s: float, jacobian: str, scenario: str, clamp: str,
+             pad: str) -> dict:
     """One section in this process (the child's work): the summary figures."""
     from mbs.analyses.track_dynamics import step_load_run
     from mbs.analyses.track_section import solve_track_section
@@ -36,7 +37,7 @@ def one_case(seats: int, mode: str, steps: int, step_s: float, scenario: str, cl
     t0 = time.perf_counter()
     ts = solve_track_section(scenario, clamp, pad, seats=seats, cells=1)
     t_static = time.perf_counter() - t0
-    run = step_load_run(ts, steps * step_s, step_s, matrices=mode)
+    run = step_load_run(ts, steps * step_s, step_s, matrices=mode, jacobian=jacobian)
     st = run.stats
     return {"seats": seats, "mode": mode, "n_v": ts.sol.system.n_v, "steps": st.steps,
             "newton": st.newton_iterations, "jacobians": st.jacobian_evaluations,
@@ -50,16 +51,19 @@ def main() -> None:
     add_case_args(ap, "21,61,121,241")
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--step-ms", type=float, default=0.1)
+    ap.add_argument("--jacobian", default="analytic", choices=("analytic", "fd"))
     args, child = parse(ap)
     if child:
-        child_output(one_case(*child, args.steps, args.step_ms * 1e-3, args.scenario, args.clamp, args.pad))
+        child_output(one_case(*child, args.steps, args.step_ms * 1e-3, args.jacobian, args.scenario, args.clamp,
+                              args.pad))
         return
     print(f"{args.scenario} {args.clamp} {args.pad}, 1-seat cells, {args.steps} steps of {args.step_ms:g} ms "
-          "from the installed rail, loads on at t = 0")
+          f"from the installed rail, loads on at t = 0, {args.jacobian} Jacobian")
     print(f"{'seats':>6} {'mode':>6} {'coords':>7} {'steps':>5} {'newton':>6} {'jac':>4} {'resid':>6} "
           f"{'static s':>8} {'steps s':>8} {'s/step':>7} {'peak GB':>8} {'head mm':>10}")
     for seats, mode in cases(args):
-        r = run_case(__file__, seats, mode, args, ["--steps", str(args.steps), "--step-ms", str(args.step_ms)])
+        r = run_case(__file__, seats, mode, args, ["--steps", str(args.steps), "--step-ms", str(args.step_ms),
+                                                   "--jacobian", args.jacobian])
         if isinstance(r, str):
             print(f"{seats:>6} {mode:>6} {r}")
             continue

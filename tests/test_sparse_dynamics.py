@@ -177,3 +177,12 @@ def test_stiff_joint_far_from_the_origin_does_not_stall_newton(tmp_path: Path) -
     pos = [0, 1, 2, 7, 8, 9]  # both blocks' positions (q = [R, e] per rigid body)
     dq_far, dq_near = (r.results.q[:, pos] - r.results.q[0, pos] for r in (rep, near))
     assert np.abs(dq_near).max() > 1e-6 and np.abs(dq_far - dq_near).max() <= 1e-9
+
+
+def test_analytic_tangent_refused_where_it_cannot_hold() -> None:
+    """An analytic tangent stands for -dQ/dq: with joints (constraint forces) or a mass matrix
+    that changes with q it would leave terms out, so the integrator refuses it."""
+    for name in ("double_pendulum", "spinning_flexbody"):
+        sc = load_scenario(name)
+        with pytest.raises(SolverError, match="constant mass matrix and no joints"):
+            GeneralizedAlpha(sc.system, sc.settings, tangent=lambda t, q, v, ms: (None, None))

@@ -679,6 +679,13 @@ def test_rail_from_cells_in_time_lands_on_the_static_solution(short_track_body):
     a, b = runs["dense"], runs["sparse"]
     assert np.array_equal(a.t, b.t)
     assert np.abs(a.line - b.line).max() <= 1e-6 * static.max()
+    # the Jacobian from the statics' analytic tangent (the default) or from finite differences:
+    # the same motion within the Newton tolerance (measured 4e-9 mm over 20 steps of 0.1 ms), for
+    # a fifth of the residual evaluations (105 against 501: no 396 for the difference quotients)
+    short = {j: step_load_run(ts, 2e-3, 1e-4, jacobian=j) for j in ("analytic", "fd")}
+    assert np.array_equal(short["analytic"].t, short["fd"].t)
+    assert np.abs(short["analytic"].line - short["fd"].line).max() <= 1e-6 * static.max()
+    assert short["analytic"].stats.residual_evaluations * 3 < short["fd"].stats.residual_evaluations
 
 
 def test_craig_bampton_cells_keep_the_statics_and_converge_in_time(short_track_body):

@@ -23,12 +23,20 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from cadfem.errors import InputError
 from mbs.analyses.track_section import TrackSection, head_line
-from mbs.integrate.genalpha import GeneralizedAlpha, Statistics, StepState
+from mbs.bodies.ground import Ground
+from mbs.bodies.ground_flex import GroundFlexBody
+from mbs.bodies.markers import MarkerStates
+from mbs.forces.bushing import Bushings
+from mbs.forces.loads import Loads
+from mbs.forces.tangent import BlockSum, Matrix
+from mbs.integrate.genalpha import GeneralizedAlpha, Statistics, StepState, Tangent
 from mbs.integrate.initial import consistent_state
 from mbs.integrate.settings import SolverSettings
+from mbs.track.seat_forces import SeatForces
 
 
 @dataclass(frozen=True)
@@ -46,17 +54,52 @@ class StepLoadRun:
     wall_s: float
 
 
+#: the Jacobian of a run: the analytic tangent of the statics (section_tangent), or finite differences
+JACOBIANS = ("analytic", "fd")
+
+
+def section_tangent(ts: TrackSection) -> Tangent | None:
+    """The analytic tangent of the loaded section's residual: K = the statics' constant stiffness
+    of the bodies and joints + the rail seats' tangent at the state (mbs/track/assembly.py, the
+    measures' curvature left out), C = the bodies' modal damping. Only for what it covers:
+    ground-referenced flexible bodies (their marker Jacobians constant), rail seats, undamped
+    bushings and loads in global axes; None otherwise (finite differences then)."""
+    sol = ts.sol
+    sysm = sol.system
+    covered = all(isinstance(g, (GroundFlexBody, Ground)) for g in sysm.groups) and all(
+        isinstance(fs, SeatForces) or (isinstance(fs, Bushings) and not np.any(fs.C != 0.0))
+        or (isinstance(fs, Loads) and not fs.local.any()) for fs in sysm.force_sets)
+    if sol.K_other is None or not covered:
+        return None
+    C = BlockSum(sysm.n_v, sp.issparse(sol.K_other))
+    for g, vs in zip(sysm.groups, sysm.v_slices):
+        D = getattr(g, "D0", None)
+        if D is not None and np.any(D != 0.0):
+            C.add(vs, vs, D)
+    C0 = C.result()
+
+    def tangent(t: float, q: np.ndarray, v: np.ndarray, ms: MarkerStates) -> tuple[Matrix, Matrix]:
+        return sol.K_other + sol.seats.tangent(ms, sysm.n_v, 1.0, sparse=sp.issparse(sol.K_other)), C0
+
+    return tangent
+
+
 def step_load_run(ts: TrackSection, t_end_s: float, step_s: float, *, rho_inf: float = 0.8,
-                  matrices: str = "auto", on_step: Callable[[float], None] | None = None) -> StepLoadRun:
+                  matrices: str = "auto", jacobian: str = "analytic",
+                  on_step: Callable[[float], None] | None = None) -> StepLoadRun:
     """Integrate the loaded section from its installed state at rest to ``t_end_s`` with steps of
-    ``step_s`` [s] (halved where Newton fails); ``matrices`` as ``[solver] matrices``;
+    ``step_s`` [s] (halved where Newton fails); ``matrices`` as ``[solver] matrices``; ``jacobian``
+    one of JACOBIANS ("analytic" falls back to differences where section_tangent has none);
     ``on_step(t)`` after every step (progress)."""
     if not (np.isfinite(t_end_s) and np.isfinite(step_s) and 0.0 < step_s <= t_end_s):
         raise InputError(f"step load run: give 0 < step ({step_s:g} s) <= end time ({t_end_s:g} s)")
+    if jacobian not in JACOBIANS:
+        raise InputError(f"jacobian = {jacobian!r}; valid: {', '.join(JACOBIANS)}")
     sysm = ts.sol.system
     wall = time.perf_counter()
     init = consistent_state(sysm, 0.0, np.array(ts.sol.q_pre), np.zeros(sysm.n_v), matrices=matrices)
-    integ = GeneralizedAlpha(sysm, SolverSettings(step_s=step_s, rho_inf=rho_inf, matrices=matrices))
+    integ = GeneralizedAlpha(sysm, SolverSettings(step_s=step_s, rho_inf=rho_inf, matrices=matrices),
+                             tangent=section_tangent(ts) if jacobian == "analytic" else None)
     t, lines = [0.0], [head_line(ts, init.q)]
 
     def record(st: StepState, _iterations: int) -> None:

@@ -33,6 +33,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from cadfem.errors import SolverError
+from mbs.bodies.markers import MarkerStates
 from mbs.forces.tangent import Matrix
 from mbs.integrate import kernels
 from mbs.integrate.jacobian import TangentJacobian
@@ -87,12 +88,34 @@ class IntegrationError(SolverError):
         self.state = state
 
 
-class GeneralizedAlpha:
-    """Integrator of a :class:`mbs.system.System` with :class:`SolverSettings`."""
+#: an analytic tangent (t, q, v, marker states) -> (K = -dQ/dq, C = -dQ/dv), each (n_v, n_v)
+Tangent = Callable[[float, np.ndarray, np.ndarray, MarkerStates], tuple[Matrix, Matrix]]
 
-    def __init__(self, system: System, settings: SolverSettings) -> None:
+
+def _kind(A: Matrix, sparse: bool) -> Matrix:
+    """A as CSR (sparse) or as a dense array."""
+    if sparse:
+        return sp.csr_matrix(A)
+    return A.toarray() if sp.issparse(A) else np.asarray(A)
+
+
+class GeneralizedAlpha:
+    """Integrator of a :class:`mbs.system.System` with :class:`SolverSettings`.
+
+    tangent : the Jacobian K_t, C_t of the residual from an analytic tangent instead of finite
+        differences (a long track: one tangent instead of hundreds of residual evaluations,
+        mbs/analyses/track_dynamics.py); only for a system with a constant mass matrix and no
+        joints, whose residual's q-derivative is -dQ/dq. It may be approximate (the measures'
+        curvature left out): the Newton residual test decides, the tangent only the convergence.
+    """
+
+    def __init__(self, system: System, settings: SolverSettings, tangent: Tangent | None = None) -> None:
+        if tangent is not None and (system.n_c or not all(g.mass_constant for g in system.groups)):
+            raise SolverError("an analytic tangent needs a constant mass matrix and no joints (d(M v_dot)/dq and "
+                              "the constraint forces are not in it); leave it out for finite differences")
         self.system = system
         self.settings = settings
+        self.tangent = tangent
         if not 0.0 <= settings.rho_inf <= 1.0:
             raise SolverError(f"rho_inf = {settings.rho_inf} must lie in 0..1")
         self.am, self.af, self.gamma, self.beta = genalpha_coefficients(settings.rho_inf)
@@ -120,9 +143,13 @@ class GeneralizedAlpha:
         def residual(qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
             return sysm.dynamic_residual(t, qq, vv, vdot, lam, sparse=self.sparse)
 
-        n0 = self.jac.n_evaluations
-        self._K, self._C = self.jac(residual, q, v, r0=r0, sparse=self.sparse)
-        self.stats.residual_evaluations += self.jac.n_evaluations - n0
+        if self.tangent is not None:
+            K, C = self.tangent(t, q, v, sysm.marker_states(q, v))
+            self._K, self._C = (_kind(K, self.sparse), _kind(C, self.sparse))
+        else:
+            n0 = self.jac.n_evaluations
+            self._K, self._C = self.jac(residual, q, v, r0=r0, sparse=self.sparse)
+            self.stats.residual_evaluations += self.jac.n_evaluations - n0
         self.stats.jacobian_evaluations += 1
         self._lu = None
         self._fresh = True

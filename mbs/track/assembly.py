@@ -53,6 +53,8 @@ class SolvedRail:
     seats : the seat force set; parts : per seat, element ranges by part (fastening.add_rail_seat)
     strips : per seat, its foot strips (None: the rbe2 seat interface)
     cycles : per load application, (q at the peak, q after the following unloading or None for the last)
+    K_other : (n_v, n_v) the constant stiffness of the bodies and the non-seat force sets that the
+        statics used (dense or CSR; with the seats' tangent, the analytic tangent of a run in time)
     """
 
     system: System
@@ -64,6 +66,7 @@ class SolvedRail:
     iterations: int
     strips: tuple[FootStrips | None, ...] = ()
     cycles: tuple[tuple[np.ndarray, np.ndarray | None], ...] = ()
+    K_other: Matrix | None = None
 
     _ms_cache: dict[int, tuple[np.ndarray, MarkerStates]] = field(default_factory=dict, init=False, repr=False,
                                                                    compare=False)
@@ -353,4 +356,5 @@ def solve_rail_on_seats(body_file: Path, seat_interfaces: Sequence[str], setup: 
         q2, itl = _solve_stage(stage2, seats, K_other, qu, load_steps, tol)
         it2 += itu + itl
     history.append((q2, None))
-    return SolvedRail(stage2, q0, q1, q2, seats, tuple(parts), it1 + it2, tuple(strips_all), tuple(history))
+    return SolvedRail(stage2, q0, q1, q2, seats, tuple(parts), it1 + it2, tuple(strips_all), tuple(history),
+                      K_other)
