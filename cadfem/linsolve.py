@@ -167,8 +167,10 @@ def resolve_backend(backend: str, *, symmetric: bool = True) -> str:
     return backend
 
 
-def factorize(A: sp.spmatrix | sp.sparray, *, symmetric: bool = True, backend: str = "auto") -> Factor:
-    """Factor the square sparse matrix A once.
+def factorize(A: sp.spmatrix | sp.sparray, *, symmetric: bool = True, backend: str = "auto",
+              reusable: bool = False) -> Factor:
+    """Factor the square sparse matrix A once (``reusable``: keep what :func:`refactorize` needs
+    to redo only the numerical factorization of a matrix of the same pattern; PARDISO only).
 
     Parameters
     ----------
@@ -198,7 +200,7 @@ def factorize(A: sp.spmatrix | sp.sparray, *, symmetric: bool = True, backend: s
         return _superlu(A, symmetric)
     if name == "cholmod":
         return _cholmod(A)
-    return _pardiso(A, symmetric)
+    return _pardiso(A, symmetric, reusable)
 
 
 def _superlu(A: sp.csr_matrix, symmetric: bool) -> Factor:
@@ -265,13 +267,64 @@ def _pardiso_solver(mtype: int):
     return solver
 
 
-def _pardiso(A: sp.csr_matrix, symmetric: bool) -> Factor:
+def refactorize(previous: Factor | None, A: sp.spmatrix | sp.sparray, *, symmetric: bool = True,
+                backend: str = "auto") -> Factor:
+    """``factorize(A)``, reusing the symbolic analysis (ordering and fill pattern) of ``previous``
+    where it is a PARDISO factor, of the same symmetry, of a matrix with A's sparsity pattern: only
+    the numerical factorization is redone (a Newton loop's tangents; at 16 000 unknowns the
+    analysis is about three quarters of a symmetric factorization, docs/benchmarks.md). In that
+    case ``previous`` is consumed: its solve raises SolverError from then on. Any other case, or a
+    numerical factorization that fails on the kept analysis, factors A afresh."""
+    handle = previous._keep if previous is not None else None
+    def fresh() -> Factor:
+        return factorize(A, symmetric=symmetric, backend=backend, reusable=True)
+
+    if not isinstance(handle, _PardisoHandle) or handle.solver is None or handle.pos is None \
+            or handle.symmetric != symmetric or not sp.issparse(A) or A.shape != handle.S.shape:
+        return fresh()
+    if resolve_backend(backend, symmetric=symmetric) != "pardiso":
+        return fresh()
+    Ac = _canonical(A)
+    if not (np.array_equal(Ac.indptr, handle.indptr) and np.array_equal(Ac.indices, handle.indices)):
+        return fresh()
+    from pypardiso.pardiso_wrapper import PyPardisoError
+
+    S = handle.S.copy()
+    S.data = np.where(handle.pos >= 0, Ac.data[np.maximum(handle.pos, 0)], 0.0)
+    solver = handle.solver
+    try:
+        _pardiso_call(solver, 22, S, handle.ia, handle.ja, np.zeros((S.shape[0], 1)))
+    except PyPardisoError:
+        solver = None
+    if solver is None or solver.iparm[13] > 0:  # failed or perturbed on the kept analysis: afresh
+        handle.release()
+        return fresh()
+    handle.solver = None  # the analysis (and the numerical factor) now belong to the new factor
+    return _pardiso_factor(solver, S, handle.ia, handle.ja, symmetric, Ac, handle.pos)
+
+
+def _canonical(A: sp.spmatrix | sp.sparray) -> sp.csr_matrix:
+    """A as a CSR matrix with sorted indices and no duplicates (its sparsity pattern comparable)."""
+    Ac = sp.csr_matrix(A, dtype=np.float64, copy=True)
+    Ac.sum_duplicates()
+    Ac.sort_indices()
+    return Ac
+
+
+def _pardiso(A: sp.csr_matrix, symmetric: bool, reusable: bool = False) -> Factor:
     from pypardiso.pardiso_wrapper import PyPardisoError
 
     n = A.shape[0]
+    if reusable:
+        # S (what PARDISO factors) built from A's entries numbered 1..nnz, so that S.data =
+        # A.data[pos] (pos = -1: a diagonal entry that A lacks), for refactorize
+        Ac = _canonical(A)
+        source = sp.csr_matrix((np.arange(1.0, Ac.nnz + 1.0), Ac.indices, Ac.indptr), shape=Ac.shape)
+    else:
+        Ac, source = None, A
     if symmetric:
         # upper triangle with every diagonal entry stored (PARDISO's symmetric types need it)
-        U = sp.triu(A, format="coo")
+        U = sp.triu(source, format="coo")
         diag = np.arange(n)
         S = sp.coo_matrix(
             (np.concatenate([U.data, np.zeros(n)]), (np.concatenate([U.row, diag]), np.concatenate([U.col, diag]))),
@@ -279,10 +332,14 @@ def _pardiso(A: sp.csr_matrix, symmetric: bool) -> Factor:
         ).tocsr()
         mtypes = (2, -2)
     else:
-        S = A.copy()
+        S = source.copy()
         mtypes = (11,)
     S.sum_duplicates()
     S.sort_indices()
+    pos = None
+    if Ac is not None:
+        pos = S.data.astype(np.int64) - 1
+        S.data = np.where(pos >= 0, Ac.data[np.maximum(pos, 0)], 0.0)
     ia = (S.indptr + 1).astype(np.int32)
     ja = (S.indices + 1).astype(np.int32)
     solver = None
@@ -316,12 +373,23 @@ def _pardiso(A: sp.csr_matrix, symmetric: bool) -> Factor:
             f"PARDISO factorization failed with error {code}: {_PARDISO_ERRORS.get(code, 'see the MKL manual')}"
         )
 
-    def solve(b: np.ndarray) -> np.ndarray:
-        rhs = np.asfortranarray(b.reshape(b.shape[0], -1))
-        return _pardiso_call(solver, 33, S, ia, ja, rhs)
+    return _pardiso_factor(solver, S, ia, ja, symmetric, Ac, pos)
 
-    handle = _PardisoHandle(solver, S, ia, ja)
-    return Factor("pardiso", A.shape, int(solver.iparm[17]), solve, handle)
+
+def _pardiso_factor(solver, S: sp.csr_matrix, ia: np.ndarray, ja: np.ndarray, symmetric: bool,
+                    Ac: sp.csr_matrix | None, pos: np.ndarray | None) -> Factor:
+    """The Factor of a factored PARDISO solver; its handle keeps what refactorize needs (Ac, the
+    factored matrix's canonical form, and pos; None: not reusable)."""
+    handle = _PardisoHandle(solver, S, ia, ja, symmetric, None if Ac is None else Ac.indptr,
+                            None if Ac is None else Ac.indices, pos)
+
+    def solve(b: np.ndarray) -> np.ndarray:
+        if handle.solver is None:
+            raise SolverError("this PARDISO factor was refactorized or released; use the new factor")
+        rhs = np.asfortranarray(b.reshape(b.shape[0], -1))
+        return _pardiso_call(handle.solver, 33, S, ia, ja, rhs)
+
+    return Factor("pardiso", S.shape, int(solver.iparm[17]), solve, handle)
 
 
 def _pardiso_call(solver, phase: int, S: sp.csr_matrix, ia, ja, b: np.ndarray) -> np.ndarray:
@@ -363,10 +431,19 @@ def _pardiso_free(solver, S, ia, ja) -> None:
 
 
 class _PardisoHandle:
-    """Owns the PARDISO internal memory; released when the Factor is garbage collected."""
+    """Owns the PARDISO internal memory; released when the Factor is garbage collected (or handed
+    on by refactorize: ``solver`` None). indptr, indices: the factored matrix's CSR pattern; pos:
+    where S's entries come from in its data (-1: an added diagonal zero)."""
 
-    def __init__(self, solver, S, ia, ja) -> None:
+    def __init__(self, solver, S, ia, ja, symmetric: bool, indptr: np.ndarray | None, indices: np.ndarray | None,
+                 pos: np.ndarray | None) -> None:
         self.solver, self.S, self.ia, self.ja = solver, S, ia, ja
+        self.symmetric, self.indptr, self.indices, self.pos = symmetric, indptr, indices, pos
+
+    def release(self) -> None:
+        if self.solver is not None:
+            _pardiso_free(self.solver, self.S, self.ia, self.ja)
+            self.solver = None
 
     def __del__(self) -> None:
-        _pardiso_free(self.solver, self.S, self.ia, self.ja)
+        self.release()

@@ -139,3 +139,47 @@ def test_singular_matrix_raises(backend: str) -> None:
     with pytest.raises(SolverError):
         f = factorize(A, backend=backend)
         f.solve(np.ones(4))
+
+
+@pytest.mark.skipif("pardiso" not in available_backends(), reason="PARDISO not installed")
+@pytest.mark.parametrize("symmetric", [True, False])
+def test_refactorize_keeps_the_analysis_and_gives_the_fresh_answer(fe_system, symmetric: bool) -> None:
+    """A tangent of the same pattern with new values (a Newton loop's): only PARDISO's numerical
+    factorization is redone. The answer is the fresh factorization's to round-off; the consumed
+    factor refuses to solve; another pattern, or a factor that is not reusable, is factored afresh."""
+    from cadfem.linsolve import refactorize
+
+    K, f = fe_system
+    first = factorize(K, symmetric=symmetric, backend="pardiso", reusable=True)
+    K2 = K.copy()  # D K D with D = diag(d): new values, the same (symmetric) pattern
+    d = 1.0 + 0.3 * np.cos(np.arange(K.shape[0])) ** 2
+    rows = np.repeat(np.arange(K.shape[0]), np.diff(K.indptr))
+    K2.data = K.data * d[rows] * d[K.indices]
+    if not symmetric:
+        K2.data[rows < K.indices] *= 1.1  # and no longer symmetric
+    again = refactorize(first, K2, symmetric=symmetric)
+    fresh = factorize(K2, symmetric=symmetric, backend="pardiso")
+    x, y = again.solve(f), fresh.solve(f)
+    assert np.abs(x - y).max() <= 1e-10 * np.abs(y).max()
+    assert np.abs(K2 @ x - f).max() <= 1e-8 * np.abs(f).max()
+    with pytest.raises(SolverError, match="refactorized"):
+        first.solve(f)
+    other = (K2 + sp.eye(K.shape[0], k=K.shape[0] // 2) * 1e-3).tocsr()  # a new off-diagonal band
+    other = ((other + other.T) * 0.5).tocsr() if symmetric else other
+    third = refactorize(again, other, symmetric=symmetric)
+    assert np.abs(other @ third.solve(f) - f).max() <= 1e-8 * np.abs(f).max()
+    assert again.solve(f).shape == f.shape  # a fresh factorization leaves the previous one alone
+    plain = factorize(K, symmetric=symmetric, backend="pardiso")  # not reusable: afresh, untouched
+    refactorize(plain, K2, symmetric=symmetric)
+    assert np.abs(plain.solve(f) - factorize(K, symmetric=symmetric, backend="pardiso").solve(f)).max() <= \
+        1e-10 * np.abs(y).max()
+
+
+def test_refactorize_other_backends_factor_afresh(fe_system) -> None:
+    from cadfem.linsolve import refactorize
+
+    K, f = fe_system
+    first = factorize(K, backend="superlu")
+    again = refactorize(first, K * 2.0, backend="superlu")
+    assert again.backend == "superlu"
+    assert np.abs(first.solve(f) - 2.0 * again.solve(f)).max() <= 1e-10 * np.abs(first.solve(f)).max()

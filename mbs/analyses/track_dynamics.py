@@ -6,12 +6,16 @@ installed) integrated by generalized-alpha from the installed state at rest, wit
 loads in full from t = 0. It is what a vehicle run over a long track will build on, and it
 exercises the integrator's sparse path: from SPARSE_FROM coordinates the mass, the Jacobian and
 the iteration matrix are CSR, so a step costs about as much per seat at 36 m as at 4 m
-(docs/benchmarks.md "Long rail in time").
+(docs/benchmarks.md "Long rail in time"). The Jacobian comes from the statics' analytic tangent
+(:func:`section_tangent`), not from hundreds of residual evaluations.
 
-What the model leaves out, said plainly: the rail bodies of the track sections are reduced to
-their interfaces (Guyan, ``--modes 0``: the mass is consistent, the motion right only well below
-the cells' fixed-interface frequencies, which are not computed), the fastening elements have no
-damping, and the friction elements keep the slip state of the installation (no slip in time).
+What the model leaves out, said plainly: by default the rail cells are reduced to their
+interfaces (Guyan, ``cell_modes = 0`` of solve_track_section: the mass is consistent, the inner
+flexibility of the cells left out: against 12 fixed-interface modes per 0.6 m cell, the loaded
+head of the step response differs by 0.0124 mm with none, 1 % of its 1.28 mm peak, and by
+0.0055 mm with 6; tests/test_track_section.py), the fastening
+elements have no damping, and the friction elements keep the slip state of the installation (no
+slip in time).
 With ``rho_inf = 0`` and steps far longer than the track's periods the integrator damps every
 mode within a few steps and lands on the static solution (tests/test_track_section.py).
 """

@@ -38,7 +38,7 @@ from mbs.forces.tangent import Matrix
 from mbs.integrate import kernels
 from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.settings import SolverSettings, genalpha_coefficients
-from mbs.integrate.tangent_solve import Solve, general_solver, sparse_wanted
+from mbs.integrate.tangent_solve import Factors, Solve, general_solver, sparse_wanted
 from mbs.system.system import System
 
 #: contraction err_k / err_(k-1) above which an old Jacobian is refreshed, and above which a
@@ -125,6 +125,7 @@ class GeneralizedAlpha:
         self._K: Matrix | None = None
         self._C: Matrix | None = None
         self._lu: Solve | None = None
+        self._factors = Factors()  # the iteration matrices share a pattern: the sparse analysis is kept
         self._lu_h = -1.0
         self._fresh = False  # Jacobian computed in the current step
         self._prev: tuple[float, np.ndarray, np.ndarray] | None = None  # (t, v_dot, lambda) of the step before
@@ -167,7 +168,7 @@ class GeneralizedAlpha:
         else:
             S = kernels.iteration_matrix(M, self._C, self._K, G if sysm.n_c else self._G0, cC, cK, c)
         try:
-            self._lu = general_solver(S, "iteration matrix")
+            self._lu = general_solver(S, "iteration matrix", self._factors)
         except SolverError as exc:
             raise NewtonFailure(f"singular iteration matrix (a body without mass, or redundant constraints): "
                                 f"{exc}") from None

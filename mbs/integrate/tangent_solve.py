@@ -22,7 +22,7 @@ from scipy.linalg.lapack import dgetrf as _getrf
 from scipy.linalg.lapack import dgetrs as _getrs
 
 from cadfem.errors import SolverError
-from cadfem.linsolve import factorize
+from cadfem.linsolve import Factor, factorize, refactorize
 from mbs.forces.tangent import Matrix
 
 #: coordinates from which the statics build and factor their tangents sparse
@@ -45,13 +45,33 @@ def sparse_wanted(n: int, matrices: str = "auto") -> bool:
     return matrices == "sparse" or (matrices == "auto" and n >= SPARSE_FROM)
 
 
-def general_solver(A: Matrix, what: str = "iteration matrix") -> Solve:
+class Factors:
+    """The sparse factorizations of a Newton loop, whose matrices share one sparsity pattern: each
+    keeps the symbolic analysis of the one before (PARDISO, :func:`cadfem.linsolve.refactorize`;
+    the solve of the one before then refuses). Pass one to general_solver / symmetric_solver."""
+
+    def __init__(self) -> None:
+        self._last: dict[bool, Factor] = {}
+
+    def factor(self, A: sp.csr_matrix, symmetric: bool) -> Solve:
+        f = refactorize(self._last.pop(symmetric, None), A, symmetric=symmetric)
+        self._last[symmetric] = f
+        return f.solve
+
+
+def _sparse_factor(A: Matrix, symmetric: bool, factors: Factors | None) -> Solve:
+    A = sp.csr_matrix(A)
+    return factors.factor(A, symmetric) if factors is not None else factorize(A, symmetric=symmetric).solve
+
+
+def general_solver(A: Matrix, what: str = "iteration matrix", factors: Factors | None = None) -> Solve:
     """The solve b -> A^-1 b of a square, not necessarily symmetric, (n, n) matrix A factored
     once: dense LU (LAPACK getrf), or for a CSR matrix the sparse LU of :mod:`cadfem.linsolve`
-    (PARDISO's non-symmetric type, else SuperLU). A singular A raises SolverError naming ``what``."""
+    (PARDISO's non-symmetric type, else SuperLU; ``factors``: reusing the last one's analysis).
+    A singular A raises SolverError naming ``what``."""
     if sp.issparse(A):
         try:
-            return factorize(sp.csr_matrix(A), symmetric=False).solve
+            return _sparse_factor(A, False, factors)
         except SolverError as exc:
             raise SolverError(f"{what}: {exc}") from None
     lu, piv, info = _getrf(np.asfortranarray(A, dtype=np.float64), overwrite_a=True)
@@ -60,13 +80,14 @@ def general_solver(A: Matrix, what: str = "iteration matrix") -> Solve:
     return lambda b: _getrs(lu, piv, b)[0]
 
 
-def symmetric_solver(K: Matrix, what: str = "tangent") -> Solve:
-    """The solve Q -> K^-1 Q for the symmetric (n, n) tangent K, dense or sparse; ``what`` names
-    it in the error of a singular sparse tangent too large to solve dense."""
+def symmetric_solver(K: Matrix, what: str = "tangent", factors: Factors | None = None) -> Solve:
+    """The solve Q -> K^-1 Q for the symmetric (n, n) tangent K, dense or sparse (``factors``:
+    reusing the last sparse factorization's analysis); ``what`` names it in the error of a
+    singular sparse tangent too large to solve dense."""
     if sp.issparse(K):
         for symmetric in (True, False):
             try:
-                return factorize(sp.csr_matrix(K), symmetric=symmetric).solve
+                return _sparse_factor(K, symmetric, factors)
             except SolverError:
                 continue
         n = K.shape[0]

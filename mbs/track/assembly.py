@@ -30,7 +30,7 @@ from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.linear_tangent import static_tangent
 from mbs.integrate.settings import step_at_roundoff
 from mbs.integrate.static import static_equilibrium
-from mbs.integrate.tangent_solve import Solve, sparse_wanted, symmetric_solver
+from mbs.integrate.tangent_solve import Factors, Solve, sparse_wanted, symmetric_solver
 from mbs.scenario.build import scenario_from_dict
 from mbs.system.system import System
 from mbs.track.fastening import FasteningSetup, FootStrips, add_rail_seat
@@ -159,6 +159,7 @@ def _static(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, *
     sparse = sp.issparse(K_other)
     total, t_done, dt, splits = 0, 0.0, 1.0 / load_steps, 0
     solve: Solve | None = None
+    factors = Factors()  # the tangents share a pattern: the sparse analysis is kept
     while t_done < 1.0 - 1e-12:
         t = min(1.0, t_done + dt)
         s = start + (end - start) * t
@@ -181,7 +182,8 @@ def _static(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, *
                 break
             if solve is None or r > REFRESH_RATIO * r_prev:
                 # a new tangent where the last one no longer cuts the residual fast (modified Newton)
-                solve = symmetric_solver(K_other + seats.tangent(ev.ms, n, s, sparse=sparse), "rail on seats")
+                solve = symmetric_solver(K_other + seats.tangent(ev.ms, n, s, sparse=sparse), "rail on seats",
+                                         factors)
             r_prev = r
             dx = solve(ev.Q)
             if not np.all(np.isfinite(dx)):
