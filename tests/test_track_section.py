@@ -660,32 +660,34 @@ def test_rail_from_cells_in_time_lands_on_the_static_solution(short_track_body):
     """The 7-cell rail of 1-seat cells with the wheel loads put on suddenly at t = 0 on the
     installed rail (mbs/analyses/track_dynamics.py). With rho_inf = 0 and 20 ms steps, far longer
     than the track's periods, generalized-alpha damps every mode within a few steps: the head line
-    ends on the static solution within 1e-6 mm (measured 3e-10 mm), dense and sparse alike; the two
-    paths agree within the Newton tolerance throughout. Before it settles the head overshoots the
-    static peak (a suddenly applied load; measured 1.52 x at these coarse steps)."""
+    ends on the static solution within 1e-6 mm (measured 3e-10 mm), dense and sparse alike (their
+    step sequences may differ: a step whose Newton fails is cut, and where that happens depends on
+    round-off). Before it settles the head overshoots the static peak (a suddenly applied load;
+    measured 1.52 x at these coarse steps). At 0.1 ms steps, where no step is cut, dense and
+    sparse matrices and the analytic or finite-difference Jacobian give the same motion within
+    the Newton tolerance (measured 4e-9 mm), the analytic Jacobian for a fifth of the residual
+    evaluations (105 against 501: no 396 for the difference quotients)."""
     from mbs.analyses.track_dynamics import step_load_run
     from mbs.analyses.track_section import head_line, solve_track_section
 
     ts = solve_track_section("typical-C", "skl21", "zw700", lateral_stiffness_N_per_m=LUMPED, seats=7,
                              body_cache=short_track_body.parent, cells=1)
     static = head_line(ts)
-    runs = {m: step_load_run(ts, 0.4, 0.02, rho_inf=0.0, matrices=m) for m in ("dense", "sparse")}
-    for m, run in runs.items():
+    for m in ("dense", "sparse"):
+        run = step_load_run(ts, 0.4, 0.02, rho_inf=0.0, matrices=m)
         assert run.sparse == (m == "sparse")
         assert run.t[-1] == pytest.approx(0.4) and run.line.shape == (run.t.size, 7)
         assert np.abs(run.line[0] - head_line(ts, ts.sol.q_pre)).max() <= 1e-12  # starts installed, at rest
         assert np.abs(run.line[-1] - static).max() <= 1e-9, m
         assert run.line.max() > 1.2 * static.max()
-    a, b = runs["dense"], runs["sparse"]
-    assert np.array_equal(a.t, b.t)
-    assert np.abs(a.line - b.line).max() <= 1e-6 * static.max()
-    # the Jacobian from the statics' analytic tangent (the default) or from finite differences:
-    # the same motion within the Newton tolerance (measured 4e-9 mm over 20 steps of 0.1 ms), for
-    # a fifth of the residual evaluations (105 against 501: no 396 for the difference quotients)
-    short = {j: step_load_run(ts, 2e-3, 1e-4, jacobian=j) for j in ("analytic", "fd")}
-    assert np.array_equal(short["analytic"].t, short["fd"].t)
-    assert np.abs(short["analytic"].line - short["fd"].line).max() <= 1e-6 * static.max()
-    assert short["analytic"].stats.residual_evaluations * 3 < short["fd"].stats.residual_evaluations
+    short = {(m, j): step_load_run(ts, 2e-3, 1e-4, matrices=m, jacobian=j)
+             for m, j in (("dense", "analytic"), ("sparse", "analytic"), ("sparse", "fd"))}
+    ref = short["sparse", "fd"]
+    assert ref.stats.rejected_steps == 0 and ref.t.size == 21
+    for key, run in short.items():
+        assert run.stats.rejected_steps == 0 and np.array_equal(run.t, ref.t), key
+        assert np.abs(run.line - ref.line).max() <= 1e-6 * static.max(), key
+    assert short["sparse", "analytic"].stats.residual_evaluations * 3 < ref.stats.residual_evaluations
 
 
 def test_craig_bampton_cells_keep_the_statics_and_converge_in_time(short_track_body):
