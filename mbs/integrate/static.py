@@ -18,10 +18,14 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 
 from cadfem.errors import SolverError
-from cadfem.linsolve import factorize
 from mbs.forces.tangent import Matrix
 from mbs.integrate.jacobian import TangentJacobian
-from mbs.integrate.tangent_solve import DENSE_FALLBACK_MAX, sparse_wanted
+from mbs.integrate.tangent_solve import (
+    DENSE_FALLBACK_MAX,
+    Factors,
+    general_solver,
+    sparse_wanted,
+)
 from mbs.system.system import System
 
 
@@ -44,15 +48,16 @@ def _free_motion(system: System, A: np.ndarray) -> str:
     return ", ".join(vn[i] for i in idx if abs(null[i]) > 1e-3 * np.abs(null).max())
 
 
-def _solve(system: System, A: Matrix, rhs: np.ndarray) -> np.ndarray:
+def _solve(system: System, A: Matrix, rhs: np.ndarray, factors: Factors | None = None) -> np.ndarray:
     """Newton step A dx = -rhs; a singular A is solved in the least-squares sense when the load
     has no component along its null space (a free motion that nothing pushes, like the spin of
     a body hanging from a point spring), else it is an error naming the free coordinates. A
     sparse A is factored sparse (LU); where that fails it is solved dense up to
-    DENSE_FALLBACK_MAX coordinates."""
+    DENSE_FALLBACK_MAX coordinates. ``factors``: the sparse factorizations of the loop, which keep
+    PARDISO's analysis from one Newton matrix to the next."""
     if sp.issparse(A):
         try:
-            dx = factorize(A, symmetric=False).solve(-rhs)
+            dx = general_solver(A, "static Newton matrix", factors)(-rhs)
             if np.linalg.norm(A @ dx + rhs) <= 1e-8 * max(np.linalg.norm(rhs), 1e-300):
                 return dx
         except SolverError:
@@ -88,6 +93,7 @@ def static_equilibrium(system: System, t: float, q: np.ndarray, *, load_steps: i
     v0 = np.zeros(n)
     lam = np.zeros(nc) if lam is None else lam.copy()
     jac = TangentJacobian(system)
+    factors = Factors()
     f_floor = 1e-9 * max(system.total_mass(), 1e-6)
     total_it = 0
     stages = 0
@@ -120,7 +126,7 @@ def static_equilibrium(system: System, t: float, q: np.ndarray, *, load_steps: i
             else:
                 A = np.block([[K, ev.G.T], [ev.G, np.zeros((nc, nc))]]) if nc else K
             rhs = np.concatenate([r, ev.phi]) if nc else r
-            dx = _solve(system, A, rhs)
+            dx = _solve(system, A, rhs, factors)
             q_try = system.retract(q_try, dx[:n])
             if nc:
                 lam_try = lam_try + dx[n:]
