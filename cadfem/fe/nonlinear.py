@@ -457,7 +457,7 @@ def solve_static_nonlinear(
     Returns NonlinearResult. Raises NewtonError (a SolverError) when the step has been cut
     below ``options.min_step``; the message gives the load reached and the last failure.
     """
-    from cadfem.linsolve import factorize
+    from cadfem.linsolve import refactorize
 
     n = model.n_dof
     pd = np.asarray(prescribed_dofs, dtype=np.int64).ravel()
@@ -511,9 +511,14 @@ def solve_static_nonlinear(
     last: dict[str, object] = {}
 
     def solver_of(K: sp.csr_matrix):
+        """The factorization of the tangent K: the last one's symbolic analysis kept where the
+        pattern is the same (PARDISO, linsolve.refactorize; the last factor is consumed then, so
+        it is replaced in ``last`` at once)."""
         nonlocal backend_used
-        fac = factorize(model.pattern.constrained(K, free_mask), symmetric=True, backend=options.backend)
+        fac = refactorize(last.get("fac"), model.pattern.constrained(K, free_mask), symmetric=True,
+                          backend=options.backend)
         backend_used = fac.backend
+        last["K"], last["fac"] = K, fac
         return fac
 
     def factor_for(kdata: np.ndarray):
