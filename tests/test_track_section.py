@@ -673,6 +673,8 @@ def test_rail_from_cells_in_time_lands_on_the_static_solution(short_track_body):
     ts = solve_track_section("typical-C", "skl21", "zw700", lateral_stiffness_N_per_m=LUMPED, seats=7,
                              body_cache=short_track_body.parent, cells=1)
     static = head_line(ts)
+    cells = [g for g in ts.sol.system.groups if hasattr(g, "terms")]
+    assert len(cells) == 7 and len({id(g.terms) for g in cells}) == 1  # one set of FFRF terms, shared
     for m in ("dense", "sparse"):
         run = step_load_run(ts, 0.4, 0.02, rho_inf=0.0, matrices=m)
         assert run.sparse == (m == "sparse")

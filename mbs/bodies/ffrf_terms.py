@@ -10,6 +10,7 @@ Generalized velocities ``v = [R_dot (3, global), omega (3, body), q_dot (ne)]``.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -130,3 +131,22 @@ class FFRFTerms:
         if self.damped:
             f -= self.De @ qdot
         return f
+
+
+#: the terms made so far, by body object: (a weak reference to the body, its terms)
+_SHARED: dict[int, tuple[weakref.ref, FFRFTerms]] = {}
+
+
+def shared_terms(body: FlexBody) -> FFRFTerms:
+    """``FFRFTerms.from_body(body)``, made once per body object: the cells of a long rail, made
+    from one file (read once, mbs.scenario.build.read_body), share one set instead of a copy
+    each (the Sbar invariants alone are 9 ne^2 numbers, 0.26 MB for 60 modes). The terms are
+    never modified after they are made."""
+    key = id(body)
+    hit = _SHARED.get(key)
+    if hit is not None and hit[0]() is body:
+        return hit[1]
+    terms = FFRFTerms.from_body(body)
+    _SHARED[key] = (weakref.ref(body, lambda _ref, k=key: _SHARED.pop(k, None)), terms)
+    return terms
+

@@ -18,7 +18,7 @@ import numpy as np
 from cadfem.flexbody import FlexBody
 from mbs.bodies import kernels
 from mbs.bodies.base import BodyGroup
-from mbs.bodies.ffrf_terms import FFRFTerms
+from mbs.bodies.ffrf_terms import FFRFTerms, shared_terms
 from mbs.bodies.markers import MarkerDef, MarkerStates
 from mbs.bodies.rotation import cross, quat_to_matrix, skew
 
@@ -57,7 +57,7 @@ class FloatingFlexBody(BodyGroup):
         self.names = (name,)
         self.name = name
         self.body = body
-        self.terms = FFRFTerms.from_body(body)
+        self.terms = shared_terms(body)
         if damping_scale != 1.0:
             self.terms = _scaled_damping(self.terms, damping_scale)
         ne = self.terms.ne

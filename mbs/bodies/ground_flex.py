@@ -22,7 +22,7 @@ import numpy as np
 
 from cadfem.flexbody import FlexBody
 from mbs.bodies.base import BodyGroup
-from mbs.bodies.ffrf_terms import FFRFTerms
+from mbs.bodies.ffrf_terms import shared_terms
 from mbs.bodies.flexible import marker_arrays
 from mbs.bodies.markers import MarkerDef, MarkerStates
 from mbs.bodies.rotation import cross, skew
@@ -39,7 +39,7 @@ class GroundFlexBody(BodyGroup):
         self.names = (name,)
         self.name = name
         self.body = body
-        terms = FFRFTerms.from_body(body)
+        terms = shared_terms(body)
         ne = terms.ne
         self.ne = ne
         self.nq = self.nv = 6 + ne
