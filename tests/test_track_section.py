@@ -674,7 +674,9 @@ def test_rail_from_cells_in_time_lands_on_the_static_solution(short_track_body):
                              body_cache=short_track_body.parent, cells=1)
     static = head_line(ts)
     cells = [g for g in ts.sol.system.groups if hasattr(g, "terms")]
-    assert len(cells) == 7 and len({id(g.terms) for g in cells}) == 1  # one set of FFRF terms, shared
+    # one set of FFRF terms and of constant matrices, shared (read-only) by the 7 cells
+    assert len(cells) == 7 and len({id(g.terms) for g in cells}) == 1 and len({id(g.K0) for g in cells}) == 1
+    assert not cells[0].K0.flags.writeable and len({g._pos0[0, 0] for g in cells}) == 7
     for m in ("dense", "sparse"):
         run = step_load_run(ts, 0.4, 0.02, rho_inf=0.0, matrices=m)
         assert run.sparse == (m == "sparse")

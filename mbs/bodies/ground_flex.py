@@ -16,13 +16,15 @@ supports).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import hashlib
+import weakref
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from cadfem.flexbody import FlexBody
 from mbs.bodies.base import BodyGroup
-from mbs.bodies.ffrf_terms import shared_terms
+from mbs.bodies.ffrf_terms import FFRFTerms, shared_terms
 from mbs.bodies.flexible import marker_arrays
 from mbs.bodies.markers import MarkerDef, MarkerStates
 from mbs.bodies.rotation import cross, skew
@@ -48,35 +50,20 @@ class GroundFlexBody(BodyGroup):
         self.A0 = np.asarray(placement[1], dtype=np.float64)
         self.z0 = np.asarray(z0, dtype=np.float64)
         self.zdot0 = np.asarray(zdot0, dtype=np.float64)
-        self.M0 = terms.mass_matrix(np.zeros(ne), np.eye(3))
-        self.K0 = np.zeros((self.nv, self.nv))
-        self.K0[6:, 6:] = terms.Ke
-        self.D0 = np.zeros((self.nv, self.nv))
-        self.D0[6:, 6:] = terms.De * damping_scale
-        self._damped = bool(np.any(self.D0 != 0.0))
         self.terms = terms
         self.body_of_v = np.zeros(self.nv, dtype=np.int64)
         self.n_markers = len(markers)
         self.marker_names = tuple(m.name for m in markers)
         p, C, Pt, Pr = marker_arrays(markers, ne)
         self.mk_p, self.mk_C, self.mk_Pt, self.mk_Pr = p, C, Pt, Pr
-        k = len(markers)
         A0 = self.A0
-        # constant Jacobians: r = R0 + A0 (p + t + theta x p + Phi_t q), rotation A0 (theta + Phi_r q)
-        self._Jr = np.zeros((k, 3, self.nv))
-        self._Jr[:, :, :3] = A0
-        self._Jr[:, :, 3:6] = -A0 @ skew(p)
-        self._Jr[:, :, 6:] = A0 @ Pt
-        self._Jw = np.zeros((k, 3, self.nv))
-        self._Jw[:, :, 3:6] = A0
-        self._Jw[:, :, 6:] = A0 @ Pr
-        sC = skew(np.transpose(C, (0, 2, 1)))  # (k, 3 axes, 3, 3)
-        self._Jax = np.zeros((k, 3, 3, self.nv))
-        self._Jax[..., 3:6] = -np.einsum("ij,kajl->kail", A0, sC)
-        self._Jax[..., 6:] = -np.einsum("ij,kajl,kln->kain", A0, sC, Pr)
-        self._axes0 = A0 @ C
-        # axes (k, comp, axis) = axes0 + Jax_t @ q
-        self._Jax_t = np.ascontiguousarray(np.transpose(self._Jax, (0, 2, 1, 3)).reshape(k * 9, self.nv))
+        # the constant matrices depend on the body, its axes and its markers only, not on where it
+        # stands: the cells of a long rail share one set (read-only), each keeps its position
+        key = hashlib.sha1(b"".join(np.ascontiguousarray(a).tobytes()
+                                    for a in (np.array([damping_scale]), A0, p, C, Pt, Pr))).digest()
+        (self.M0, self.K0, self.D0, self._Jr, self._Jw, self._Jax, self._axes0, self._Jax_t) = _shared_constants(
+            terms, key, lambda: _constants(terms, A0, p, C, Pt, Pr, damping_scale))
+        self._damped = bool(np.any(self.D0 != 0.0))
         self._pos0 = self.R0 + p @ A0.T
         self._q_scale = 1e-3 * np.sqrt(terms.mass)
 
@@ -171,3 +158,55 @@ class GroundFlexBody(BodyGroup):
         p = self.A0 @ h[:3]
         L = cross(self.R0, p) + self.A0 @ h[3:6]
         return p, L
+
+
+#: per FFRF terms object: (a weak reference to it, {constants key: the constant matrices})
+_CONSTANTS: dict[int, tuple[weakref.ref, dict[bytes, tuple[np.ndarray, ...]]]] = {}
+
+
+def _shared_constants(terms: FFRFTerms, key: bytes, make: Callable[[], tuple[np.ndarray, ...]]
+                      ) -> tuple[np.ndarray, ...]:
+    """The constant matrices of a ground-referenced body (:func:`_constants`), made once per
+    (terms, key) and shared, read-only, by every body made from them."""
+    tid = id(terms)
+    hit = _CONSTANTS.get(tid)
+    if hit is None or hit[0]() is not terms:
+        hit = (weakref.ref(terms, lambda _ref, k=tid: _CONSTANTS.pop(k, None)), {})
+        _CONSTANTS[tid] = hit
+    made = hit[1].get(key)
+    if made is None:
+        made = make()
+        for a in made:
+            a.setflags(write=False)
+        hit[1][key] = made
+    return made
+
+
+def _constants(terms: FFRFTerms, A0: np.ndarray, p: np.ndarray, C: np.ndarray, Pt: np.ndarray, Pr: np.ndarray,
+               damping_scale: float) -> tuple[np.ndarray, ...]:
+    """M0, K0, D0 (nv, nv); the marker Jacobians Jr, Jw (k, 3, nv), Jax (k, 3, 3, nv); the rest
+    axes (k, 3, 3) and Jax_t (9 k, nv) of a body with axes A0 (3, 3) and markers p, C, Pt, Pr."""
+    ne = terms.ne
+    nv = 6 + ne
+    k = p.shape[0]
+    M0 = terms.mass_matrix(np.zeros(ne), np.eye(3))
+    K0 = np.zeros((nv, nv))
+    K0[6:, 6:] = terms.Ke
+    D0 = np.zeros((nv, nv))
+    D0[6:, 6:] = terms.De * damping_scale
+    # constant Jacobians: r = R0 + A0 (p + t + theta x p + Phi_t q), rotation A0 (theta + Phi_r q)
+    Jr = np.zeros((k, 3, nv))
+    Jr[:, :, :3] = A0
+    Jr[:, :, 3:6] = -A0 @ skew(p)
+    Jr[:, :, 6:] = A0 @ Pt
+    Jw = np.zeros((k, 3, nv))
+    Jw[:, :, 3:6] = A0
+    Jw[:, :, 6:] = A0 @ Pr
+    sC = skew(np.transpose(C, (0, 2, 1)))  # (k, 3 axes, 3, 3)
+    Jax = np.zeros((k, 3, 3, nv))
+    Jax[..., 3:6] = -np.einsum("ij,kajl->kail", A0, sC)
+    Jax[..., 6:] = -np.einsum("ij,kajl,kln->kain", A0, sC, Pr)
+    axes0 = A0 @ C
+    # axes (k, comp, axis) = axes0 + Jax_t @ q
+    Jax_t = np.ascontiguousarray(np.transpose(Jax, (0, 2, 1, 3)).reshape(k * 9, nv))
+    return M0, K0, D0, Jr, Jw, Jax, axes0, Jax_t
