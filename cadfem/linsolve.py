@@ -276,6 +276,7 @@ def refactorize(previous: Factor | None, A: sp.spmatrix | sp.sparray, *, symmetr
     case ``previous`` is consumed: its solve raises SolverError from then on. Any other case, or a
     numerical factorization that fails on the kept analysis, factors A afresh."""
     handle = previous._keep if previous is not None else None
+
     def fresh() -> Factor:
         return factorize(A, symmetric=symmetric, backend=backend, reusable=True)
 

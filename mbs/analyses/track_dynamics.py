@@ -77,9 +77,8 @@ def section_tangent(ts: TrackSection) -> Tangent | None:
         return None
     C = BlockSum(sysm.n_v, sp.issparse(sol.K_other))
     for g, vs in zip(sysm.groups, sysm.v_slices):
-        D = getattr(g, "D0", None)
-        if D is not None and np.any(D != 0.0):
-            C.add(vs, vs, D)
+        if isinstance(g, GroundFlexBody) and g.damped:
+            C.add(vs, vs, g.D0)
     C0 = C.result()
 
     def tangent(t: float, q: np.ndarray, v: np.ndarray, ms: MarkerStates) -> tuple[Matrix, Matrix]:

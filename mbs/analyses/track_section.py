@@ -297,10 +297,9 @@ def head_line(ts: TrackSection, q: np.ndarray | None = None) -> np.ndarray:
     """(n,) lateral displacement [m] of the gauge point of the head above every seat at q
     (default the static solution), from the rail's start."""
     rec = ts.setup.recipe
-    gauge = np.array([0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m")])
-    k = [ts.sol.system.marker_index[ts.chain.name(i, "head")] for i in range(1, ts.x.size + 1)]
-    now, ref = ts.sol.markers(q), ts.sol.markers(ts.sol.q0)  # the marker states once, not per seat
-    return (now.pos[k, 1] + now.axes[k, 1, :] @ gauge) - (ref.pos[k, 1] + ref.axes[k, 1, :] @ gauge)
+    gauge = (0.0, rec.number("rail", "gauge_y_m"), rec.number("rail", "gauge_z_m"))
+    heads = [ts.chain.name(i, "head") for i in range(1, ts.x.size + 1)]
+    return ts.sol.points_displacement(heads, gauge, q)[:, 1]
 
 
 def section_summary(ts: TrackSection) -> dict[str, Any]:

@@ -170,6 +170,7 @@ class GeneralizedAlpha:
         try:
             self._lu = general_solver(S, "iteration matrix", self._factors)
         except SolverError as exc:
+            self._lu = None  # the last solve may be released with its factorization
             raise NewtonFailure(f"singular iteration matrix (a body without mass, or redundant constraints): "
                                 f"{exc}") from None
         self._lu_h = h

@@ -1,4 +1,5 @@
-"""Compiled helpers of the Newton iteration (one call instead of a dozen small numpy calls)."""
+"""Helpers of the Newton iteration: compiled for dense matrices (one call instead of a dozen small
+numpy calls), numpy for sparse ones."""
 
 from __future__ import annotations
 

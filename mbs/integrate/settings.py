@@ -5,22 +5,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
-#: a Newton correction below this share of the coordinates' and marker positions' size is at
-#: round-off: it ends the iteration (static and dynamic) where the residual cannot fall further
-STEP_ROUNDOFF = 1e-13
-
-
-def step_at_roundoff(dx: np.ndarray, q: np.ndarray, marker_pos: np.ndarray) -> bool:
-    """Whether the Newton correction dx (n_v,) [m, rad] is at round-off for coordinates q (n_q,)
-    and global marker positions (k, 3) [m]. A stiff element (a 1e12 N/m bearing, a 1e10 N/m cell
-    joint) keeps the force residual above its tolerance by eps * k * |position| however close q
-    is, and the positions it measures are the markers' global ones (hundreds of metres along a
-    long rail): their size sets the round-off of the step."""
-    reach = max(float(np.abs(q).max()) if q.size else 0.0, float(np.abs(marker_pos).max()) if marker_pos.size else 0.0)
-    return bool(float(np.abs(dx).max()) <= STEP_ROUNDOFF * (1.0 + reach)) if dx.size else True
-
 
 @dataclass(frozen=True)
 class SolverSettings:

@@ -28,7 +28,6 @@ from mbs.bodies.markers import MarkerStates
 from mbs.forces.tangent import Matrix
 from mbs.integrate.jacobian import TangentJacobian
 from mbs.integrate.linear_tangent import static_tangent
-from mbs.integrate.settings import step_at_roundoff
 from mbs.integrate.static import static_equilibrium
 from mbs.integrate.tangent_solve import Factors, Solve, sparse_wanted, symmetric_solver
 from mbs.scenario.build import scenario_from_dict
@@ -94,7 +93,12 @@ class SolvedRail:
     def point_displacement(self, marker: str, offset: Sequence[float], q: np.ndarray | None = None,
                            relative_to: np.ndarray | None = None) -> np.ndarray:
         """(3,) displacement [m] of the point at ``offset`` (3,) in the marker's axes, from q0 (or relative_to)."""
-        k = self.system.marker_index[marker]
+        return self.points_displacement([marker], offset, q, relative_to)[0]
+
+    def points_displacement(self, markers: Sequence[str], offset: Sequence[float], q: np.ndarray | None = None,
+                            relative_to: np.ndarray | None = None) -> np.ndarray:
+        """(k, 3) :meth:`point_displacement` of the same offset on k markers (the marker states once)."""
+        k = [self.system.marker_index[m] for m in markers]
         o = np.asarray(offset, dtype=np.float64)
         now = self.markers(q)
         ref = self.markers(self.q0 if relative_to is None else relative_to)
@@ -137,9 +141,22 @@ SERIAL_BLAS_BELOW = 2000
 MARKER_CACHE = 6
 #: most load applications of a repeated loading (solve_rail_on_seats ``cycles``)
 MAX_CYCLES = 1000
+#: a Newton correction below this share of the coordinates' and marker positions' size is at
+#: round-off: it ends a stage where the residual cannot fall further (step_at_roundoff)
+STEP_ROUNDOFF = 1e-13
 #: a kept tangent factorization is renewed where an iteration leaves more than this share of the
 #: residual (its convergence no longer fast); 0 renews it at every iteration (full Newton)
 REFRESH_RATIO = 0.25
+
+
+def step_at_roundoff(dx: np.ndarray, q: np.ndarray, marker_pos: np.ndarray) -> bool:
+    """Whether the Newton correction dx (n_v,) [m, rad] is at round-off for coordinates q (n_q,)
+    and global marker positions (k, 3) [m]. A stiff element (a 1e12 N/m bearing, a 1e10 N/m cell
+    joint) keeps the force residual above its tolerance by eps * k * |position| however close q
+    is, and the positions it measures are the markers' global ones (hundreds of metres along a
+    long rail): their size sets the round-off of the step."""
+    reach = max(float(np.abs(q).max()) if q.size else 0.0, float(np.abs(marker_pos).max()) if marker_pos.size else 0.0)
+    return bool(float(np.abs(dx).max()) <= STEP_ROUNDOFF * (1.0 + reach)) if dx.size else True
 
 
 def _static(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, *, load_steps: int,
@@ -191,7 +208,7 @@ def _static(system: System, seats: SeatForces, K_other: Matrix, q: np.ndarray, *
             qt = system.retract(qt, dx)
             total += 1
             if step_at_roundoff(dx, qt, ev.ms.pos):
-                ok = True  # the residual cannot fall further (mbs.integrate.settings.step_at_roundoff)
+                ok = True  # the residual cannot fall further
                 break
         if ok:
             q, t_done = qt, t
