@@ -267,20 +267,20 @@ def _rail_on_seats_point_stiffness(k_seat: float, spacing: float, EI: float, ove
                                    seats: int = 80, per_bay: int = 4) -> float:
     """Lateral point stiffness of a discretely supported Euler-Bernoulli rail (cubic Hermite
     elements, free ends far away), loaded over a seat or halfway between two."""
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import spsolve
+    from test_rail_beams_common import hermite_beam
+
     ne = seats * per_bay
-    h = spacing / per_bay
-    ke = EI / h ** 3 * np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
-                                 [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]])
-    n = 2 * (ne + 1)
-    K = np.zeros((n, n))
-    for e in range(ne):      # a test-size model: a plain loop is clearer than a scatter
-        K[2 * e:2 * e + 4, 2 * e:2 * e + 4] += ke
     seat_nodes = np.arange(0, ne + 1, per_bay) + (0 if over_seat else per_bay // 2)
     seat_nodes = seat_nodes[seat_nodes <= ne]
-    K[2 * seat_nodes, 2 * seat_nodes] += k_seat
+    n = 2 * (ne + 1)
+    springs = np.zeros(n)
+    springs[2 * seat_nodes] = k_seat
+    K = (hermite_beam(EI, spacing / per_bay, ne) + sp.diags(springs)).tocsc()
     f = np.zeros(n)
     f[2 * (ne // 2)] = 1.0
-    return 1.0 / np.linalg.solve(K, f)[2 * (ne // 2)]
+    return 1.0 / spsolve(K, f)[2 * (ne // 2)]
 
 
 @pytest.mark.parametrize("k_seat", [5e6, 30e6, 80e6])

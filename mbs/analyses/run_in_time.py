@@ -15,8 +15,10 @@ The rails are rigid, or each wheel runs on its own **co-running rail head** (bod
 damper to the ground that moves along with its wheel, as the rail's quasi-static deflection
 bowl under a moving load does. Each wheel's contact is then looked up at its displacement
 relative to its own rail head, u = y - y_head, its lateral creepage takes the relative velocity
-u', and the wheel's lateral force acts on its rail head with the opposite sign. The heads start
-at rest in equilibrium with the contact forces of the start state (no start-up blow).
+u', and the wheel's lateral force acts on its rail head with the opposite sign. With
+``RailSupport.sleepers`` both heads of a wheelset stand also on the sleepers under it (bodies of
+kind ``sleeper``, :mod:`mbs.track.sleeper_layer`). The heads and sleepers start at rest in
+equilibrium with the contact forces of the start state (no start-up blow).
 """
 
 from __future__ import annotations
@@ -31,11 +33,11 @@ import numpy as np
 from cadfem.errors import InputError, SolverError
 from mbs.jit import njit
 from mbs.track.curve import Curve
-from mbs.vehicles.lateral_model import GROUND, LateralModel
+from mbs.vehicles.lateral_model import GROUND, TRACK_KINDS, LateralModel
 from mbs.vehicles.wheelset_forces import WheelsetForces, evaluate_jit
 
-REST_ITERATIONS = 80
-"""Most bisection steps that put the rail heads in equilibrium at the start."""
+REST_ITERATIONS = 30
+"""Most Newton steps that put the rail heads (and sleepers) in equilibrium at the start."""
 
 
 @njit
@@ -126,6 +128,8 @@ class TimeRun:
         at the arm x [m] ahead of a body's centre accelerates laterally by acc + x yaw_acc
     Q : (nt, nw, 2) vertical load of the right / left wheel [N]: W / 2, moved between the two
         by a curve's quasi-static load transfer (:meth:`LateralModel.load_transfer`)
+    sleeper : (nt, nw) lateral displacement of the sleepers under each wheelset [m] (the
+        sleeper coordinate, :mod:`mbs.track.sleeper_layer`); None without sleepers
     """
 
     t: np.ndarray
@@ -140,6 +144,7 @@ class TimeRun:
     rail_head: np.ndarray | None = None
     yaw_acc: np.ndarray | None = None
     Q: np.ndarray | None = None
+    sleeper: np.ndarray | None = None
 
 
 def rail_head_coordinates(model: LateralModel) -> np.ndarray:
@@ -152,14 +157,30 @@ def rail_head_coordinates(model: LateralModel) -> np.ndarray:
     return ir
 
 
+def sleeper_coordinates(model: LateralModel) -> np.ndarray:
+    """(nw,) int: the coordinate of the sleeper body under each wheelset (the one its right rail
+    head is joined to), -1 where there is none."""
+    out = np.full(model.wheelsets.size, -1, dtype=np.int64)
+    for k, w in enumerate(model.wheelsets):
+        head = model.bodies[w].rails[0]
+        if head == GROUND:
+            continue
+        for e in model.springs:
+            other = e.b if e.a == head else e.a if e.b == head else GROUND
+            if other != GROUND and model.bodies[other].kind == "sleeper":
+                out[k] = model.iy[other]
+    return out
+
+
 def _inverse_mass(model: LateralModel) -> np.ndarray:
     """The inverse mass matrix's diagonal; refuses massless coordinates by name."""
     diag = np.diag(model.mass)
     if np.any(diag <= 0.0):
         i = int(np.argmin(diag))
         body = model.bodies[int(np.searchsorted(model.iy, i, side="right")) - 1]
-        what = ("a co-running rail head needs a mass (RailSupport.mass; docs/vehicles.md)"
-                if body.kind == "rail" else "every mass and yaw inertia must be positive")
+        what = {"rail": "a co-running rail head needs a mass (RailSupport.mass; docs/vehicles.md)",
+                "sleeper": "the sleepers under a wheelset need a mass (SleeperSupport.mass; "
+                           "docs/vehicles.md)"}.get(body.kind, "every mass and yaw inertia must be positive")
         raise InputError(f"run in time: coordinate {i} ({body.name!r}) has mass {diag[i]!r}: {what}")
     return 1.0 / diag
 
@@ -200,7 +221,6 @@ def run_in_time(model: LateralModel, forces: WheelsetForces, speed: float | Call
     n = model.n
     iy = model.iy[model.wheelsets]
     ir = rail_head_coordinates(model)
-    heads = ir[ir >= 0]
     nw = iy.size
     x_w = np.array([model.bodies[w].x for w in model.wheelsets])
 
@@ -230,9 +250,10 @@ def run_in_time(model: LateralModel, forces: WheelsetForces, speed: float | Call
         return v0 * curve.curvature(x_w + v0 * tt), f, np.stack([1.0 + dq, 1.0 - dq], axis=1)
 
     start = rails(0.0)
-    if not grid[0] < kick - start[0] < grid[-1] or np.any(np.abs(start[1:]) >= grid[-1]):
+    c_lo, c_hi = forces.table.climb_limits
+    if not c_lo < kick - start[0] < c_hi or np.any(start[1:] <= c_lo) or np.any(start[1:] >= c_hi):
         raise InputError(f"kick {kick * 1e3:g} mm (alignment at the start {start[0] * 1e3:g} mm): "
-                         f"outside the contact table {grid[0] * 1e3:.2f} .. {grid[-1] * 1e3:.2f} mm "
+                         f"outside the contact table {c_lo * 1e3:.2f} .. {c_hi * 1e3:.2f} mm "
                          "(the flanges at their steepest)")
     t_eval = np.arange(0.0, t_end + 0.5 * output_step, output_step)
     if curve is not None:
@@ -246,17 +267,23 @@ def run_in_time(model: LateralModel, forces: WheelsetForces, speed: float | Call
         _relative_jit(z[:n], z[n:], iy, ir, rails(t), -np.inf, np.inf, rel, np.empty((2, nw)))
         return rel
 
+    def margins(rel: np.ndarray) -> np.ndarray:
+        """(4, nw) distances of the wheels (``rel`` (2, nw)) from their limits: the right /
+        left wheel from its own flange's steepest point (a climb), and from the table's far end
+        (its extension beyond the other wheel's flange, used up by the rail heads)."""
+        return np.stack([c_hi - rel[0], rel[1] - c_lo, rel[0] - grid[0], grid[-1] - rel[1]])
+
     def climb(t: float, z: np.ndarray) -> float:
-        """Distance of the wheels from the table's ends (zero: a flange at its steepest)."""
-        rel = relative(t, z)
-        return float(min(grid[-1] - rel.max(), rel.min() - grid[0]))
+        """The smallest margin (zero: a flange at its steepest, or the table's end)."""
+        return float(margins(relative(t, z)).min())
 
     climb.terminal = True
     climb.direction = -1
     z = np.zeros(2 * n)
     z[iy[0]] = kick
-    if heads.size:
-        z = _heads_at_rest(z, rhs, model, heads, forces)
+    track = np.flatnonzero(np.isin([b.kind for b in model.bodies], TRACK_KINDS))
+    if track.size:
+        z = _track_at_rest(z, rhs, model, model.iy[track])
     per = t_eval.size - 1 if chunk is None else max(1, round(chunk / output_step))
     cuts = list(range(0, t_eval.size - 1, per)) + [t_eval.size - 1]
     ts_parts, z_parts = [], []
@@ -273,13 +300,19 @@ def run_in_time(model: LateralModel, forces: WheelsetForces, speed: float | Call
         if sol.t_events[0].size:
             t_c = float(sol.t_events[0][0])
             rel = relative(t_c, sol.y_events[0][0])
-            s, w = np.unravel_index(int(np.argmax(np.abs(rel))), rel.shape)
+            which, w = np.unravel_index(int(np.argmin(margins(rel))), (4, nw))
+            s = which % 2
             on = "its rail" if ir[w, s] < 0 else "its rail head"
-            derailed = (f"wheelset {w + 1} reached y = {rel[s, w] * 1e3:.2f} mm from {on} "
-                        f"({('right', 'left')[s]} wheel) at t = {t_c:.3f} s, "
-                        f"{v_of_t(t_c) * 3.6:.1f} km/h: the end of the contact table, "
-                        "its flange's steepest point (the wheel climbs its rail: derailment) or "
-                        "the profiles' end")
+            where = (f"wheelset {w + 1} reached y = {rel[s, w] * 1e3:.2f} mm from {on} "
+                     f"({('right', 'left')[s]} wheel) at t = {t_c:.3f} s, {v_of_t(t_c) * 3.6:.1f} km/h")
+            if which < 2:
+                derailed = (f"{where}: its flange's steepest point (the wheel climbs its rail: "
+                            "derailment) or the profiles' end")
+            else:
+                derailed = (f"{where}: the end of the contact table's extension beyond the other "
+                            f"wheel's flange ({(grid[-1] - c_hi) * 1e3:.1f} mm): the rail heads "
+                            "widened the gauge further (a wider extension: wheelset_table(..., "
+                            "extension=...))")
             break
         z = sol.y[:, -1]
         if stop is not None and sol.t.size and stop(sol.t, sol.y[iy].T):
@@ -338,32 +371,29 @@ def state_derivative(model: LateralModel, forces: WheelsetForces,
     return lambda z: rhs(0.0, np.asarray(z, dtype=float))
 
 
-def _heads_at_rest(z: np.ndarray, rhs: Callable[[float, np.ndarray], np.ndarray],
-                   model: LateralModel, heads: np.ndarray, forces: WheelsetForces) -> np.ndarray:
-    """``z`` with its rail heads moved to rest in equilibrium with the start's contact forces.
-
-    Each head's net force at rest, f(y_h) = -k y_h - Y(y - y_h), depends on its own displacement
-    only (a head carries one wheel, on its own support to the ground) and falls with it (the
-    wheel's lateral force resists its relative displacement), so all heads are found at once by
-    bisection within +-2 (largest normal force) / (the head's stiffness), to 1e-13 m."""
+def _track_at_rest(z: np.ndarray, rhs: Callable[[float, np.ndarray], np.ndarray],
+                   model: LateralModel, coords: np.ndarray) -> np.ndarray:
+    """``z`` with its track coordinates ``coords`` (rail heads and sleepers) moved to rest in
+    equilibrium with the start's contact forces: Newton's method on their accelerations, the
+    Jacobian by central differences (a few coordinates, once per run), to 1e-13 m."""
     n = model.n
-    k_rows = model.k_susp[heads].copy()
-    k_rows[np.arange(heads.size), heads] = 0.0
-    if np.any(k_rows != 0.0):
-        raise InputError("run in time: each rail head must stand on its own support to the ground "
-                         "(a stiffness couples a head to another coordinate)")
-    k_h = np.diag(model.k_susp)[heads]
-    reach = 2.0 * float(max(forces.table.right[5].max(), forces.table.left[5].max())) / k_h
-    lo, hi = -reach, reach
     z = z.copy()
+    rows = n + coords
+    h = 1e-9
     for _ in range(REST_ITERATIONS):
-        z[heads] = 0.5 * (lo + hi)
-        pushed = rhs(0.0, z)[n + heads] > 0.0          # the net force still pushes +y
-        lo, hi = np.where(pushed, z[heads], lo), np.where(pushed, hi, z[heads])
-        if (hi - lo).max() <= 1e-13:
-            break
-    z[heads] = 0.5 * (lo + hi)
-    return z
+        jac = np.empty((coords.size, coords.size))
+        for j, c in enumerate(coords):
+            zp, zm = z.copy(), z.copy()
+            zp[c] += h
+            zm[c] -= h
+            jac[:, j] = (rhs(0.0, zp)[rows] - rhs(0.0, zm)[rows]) / (2.0 * h)
+        step = np.linalg.solve(jac, -rhs(0.0, z)[rows])
+        z[coords] += step
+        if np.abs(step).max() <= 1e-13:
+            return z
+    raise SolverError(f"run in time: the track's rest under the start's contact forces did not "
+                      f"converge in {REST_ITERATIONS} Newton steps (last step "
+                      f"{np.abs(step).max():.3g} m)")
 
 
 def _outputs(model: LateralModel, forces: WheelsetForces, v_of_t: Callable, ts: np.ndarray,
@@ -395,6 +425,8 @@ def _outputs(model: LateralModel, forces: WheelsetForces, v_of_t: Callable, ts: 
                              ir, *forces.kernel_args(), work[0], work[1], np.empty((nw, 6)),
                              np.empty((2, nw)), np.empty((2, nw)))
     yaw_acc = np.where(model.ipsi >= 0, acc[:, np.maximum(model.ipsi, 0)], np.nan)
+    isl = sleeper_coordinates(model)
     return TimeRun(ts, speeds, q[:, iy], q[:, ip], Y, derailed, y_rail, acc[:, model.iy], wear,
                    head if has.any() else None, yaw_acc,
-                   0.5 * forces.table.axle_load * per_wheel)
+                   0.5 * forces.table.axle_load * per_wheel,
+                   q[:, isl] if np.all(isl >= 0) else None)

@@ -30,7 +30,7 @@ import numpy as np
 from cadfem.errors import InputError
 from mbs.analyses.run_in_time import TimeRun, run_in_time
 from mbs.track.curve import Curve
-from mbs.vehicles.lateral_model import LateralModel
+from mbs.vehicles.lateral_model import TRACK_KINDS, LateralModel
 from mbs.vehicles.wheelset_forces import WheelsetForces
 
 RAMP_M = 20.0
@@ -96,6 +96,21 @@ def rail_head_figures(head: np.ndarray) -> dict[str, Any]:
             "gauge_widening_max_mm": float((mm[:, 0] - mm[:, 1]).max())}
 
 
+def sleeper_figures(sleeper: np.ndarray, head: np.ndarray) -> dict[str, Any]:
+    """JSON-ready figures [mm] of the sleepers under one wheelset over a run, ``sleeper`` (nt,)
+    their lateral displacement and ``head`` (nt, 2) the right / left rail head's [m]: the
+    sleepers' RMS, 95th percentile of |y| (the study's Table 27) and largest |y|, and each head's
+    95th percentile and largest |y| relative to the sleepers (what a sensor between rail and
+    sleeper measures, study section 4.2)."""
+    mm = np.asarray(sleeper, dtype=float) * 1e3
+    rel = np.abs(np.asarray(head, dtype=float) * 1e3 - mm[:, None])
+    return {"lateral_rms_mm": float(rms(mm)),
+            "lateral_p95_mm": float(np.percentile(np.abs(mm), 95.0)),
+            "lateral_max_mm": float(np.abs(mm).max()),
+            "rail_head_on_sleeper_p95_mm": [float(v) for v in np.percentile(rel, 95.0, axis=0)],
+            "rail_head_on_sleeper_max_mm": [float(v) for v in rel.max(axis=0)]}
+
+
 @dataclass(frozen=True)
 class VehicleRun:
     """The run and its figures (SI): ``run`` (:class:`TimeRun`), ``after_ramp`` (nt,) the
@@ -116,7 +131,7 @@ class VehicleRun:
         acc = r.acc[sel]
         names = [b.name for b in self.model.bodies]
         ws = list(self.model.wheelsets)
-        heads = [i for i, b in enumerate(self.model.bodies) if b.kind == "rail"]
+        heads = [i for i, b in enumerate(self.model.bodies) if b.kind in TRACK_KINDS]
         Y = r.Y[sel]
         yq = np.abs(Y) / r.Q[sel]       # each wheel's Y / Q (Q: W / 2 and a curve's load transfer)
         out = {
@@ -143,6 +158,8 @@ class VehicleRun:
         if r.rail_head is not None:
             for k, w in enumerate(out["wheelsets"]):
                 w["rail_head"] = rail_head_figures(r.rail_head[sel, k])
+                if r.sleeper is not None:
+                    w["sleeper"] = sleeper_figures(r.sleeper[sel, k], r.rail_head[sel, k])
         out["track_shift"] = self._track_shift()
         comfort = self._comfort()
         if comfort is not None:
@@ -201,7 +218,7 @@ class VehicleRun:
         the secondary suspension's share)."""
         c, r, sel = self.curve, self.run, self.steady
         a = float(c.deficiency(self.speed, np.array([c.full]))[0])
-        mass = sum(b.mass for b in self.model.bodies if b.kind != "rail")
+        mass = sum(b.mass for b in self.model.bodies if b.kind not in TRACK_KINDS)
         Y = r.Y[sel]
         return {
             "radius_m": c.radius, "cant_mm": c.cant * 1e3, "transition_m": c.transition,
@@ -219,6 +236,8 @@ class VehicleRun:
                 "wear_number_mean_N": [float(v) for v in r.wear[sel, k, :].mean(axis=0)],
                 **({} if r.rail_head is None else
                    {"rail_head_mean_mm": [float(v) for v in r.rail_head[sel, k].mean(axis=0) * 1e3]}),
+                **({} if r.sleeper is None else
+                   {"sleeper_mean_mm": float(r.sleeper[sel, k].mean() * 1e3)}),
             } for k, w in enumerate(self.model.wheelsets)],
             "sum_Y_mean_kN": float(Y.sum(axis=(1, 2)).mean() / 1e3),
             "vehicle_inertial_force_kN": float(-mass * a / 1e3),

@@ -132,7 +132,7 @@ def nonlinear(args: argparse.Namespace, setup: Any, motions: Any, recipe: Any, r
     from mbs.analyses.hunting import ramp_from_starts
     from mbs.vehicles.layouts import lateral_model
     from mbs.vehicles.wheelset_forces import WheelsetForces
-    from mbs.vehicles.wheelset_table import wheelset_table
+    from mbs.vehicles.wheelset_table import HEADS_EXTENSION, wheelset_table
 
     vc = run.result.speed
     given = args.ramp_from_kmh is not None
@@ -146,8 +146,10 @@ def nonlinear(args: argparse.Namespace, setup: Any, motions: Any, recipe: Any, r
             raise InputError(f"{opt}: {v:g} is outside {lo:g}..{hi:g}")
     if not v_to < v_from:
         raise InputError(f"the ramp must fall: from {v_from:g} to {v_to:g} km/h")
-    table = wheelset_table(setup, run.axle_load, motions)
-    reach = min(-table.y[0], table.y[-1]) * 1e3
+    table = wheelset_table(setup, run.axle_load, motions,
+                           extension=0.0 if rails is None else HEADS_EXTENSION)
+    lo, hi = table.climb_limits
+    reach = min(-lo, hi) * 1e3
     kick = 0.9 * reach if args.kick_mm is None else args.kick_mm
     if not (math.isfinite(kick) and 0.0 < kick < reach):
         raise InputError(f"--kick-mm {kick:g}: must lie between 0 and {reach:.2f} mm, where the "
@@ -173,7 +175,7 @@ def nonlinear(args: argparse.Namespace, setup: Any, motions: Any, recipe: Any, r
         "max_wheel_lateral_force_kN": float(np.abs(Y).max() / 1e3) if Y.size else None,
         "amplitude": {"speed_kmh": (res.window_speed * 3.6).tolist(),
                       "leading_wheelset_mm": (res.amplitude * 1e3).tolist()},
-        "table_y_mm": [float(table.y[0] * 1e3), float(table.y[-1] * 1e3)],
+        "table_y_mm": [float(lo * 1e3), float(hi * 1e3)],
         "model": "rigid contact tabulated over y (one point per wheel, constant vertical wheel "
                  "loads), creep forces" + (" with spin" if forces.spin else " without spin")
                  + ", linear suspension, " + ("rigid rails" if rails is None else

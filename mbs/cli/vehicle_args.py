@@ -9,6 +9,8 @@ import math
 from typing import Any
 
 CREEP_MODELS = ("polach", "fastsim", "kalker")
+SLEEPER_MASS_KG = 280.0
+"""The B 70 monoblock sleeper's mass [kg] (RAIL.ONE's figure, docs/components.md)."""
 
 
 def add_vehicle_args(parser: argparse.ArgumentParser) -> None:
@@ -70,6 +72,15 @@ def add_track_args(parser: argparse.ArgumentParser) -> None:
                              "linear model only)")
     parser.add_argument("--track-damping-kNs-m", type=float, default=0.0,
                         help="lateral damping of each rail head (default 0)")
+    parser.add_argument("--sleeper-lateral-kN-mm", type=float, default=None, metavar="K",
+                        help="with --fastening-lateral-kN-mm: the fastenings on sleepers (one per "
+                             "seat) whose ballast gives each whole sleeper K kN/mm laterally (the "
+                             "study's 25-40 under load); default: rigid sleepers")
+    parser.add_argument("--sleeper-mass-kg", type=float, default=SLEEPER_MASS_KG,
+                        help=f"mass of one sleeper for --sleeper-lateral-kN-mm (default "
+                             f"{SLEEPER_MASS_KG:g}, the B 70's)")
+    parser.add_argument("--sleeper-damping-kNs-m", type=float, default=0.0,
+                        help="lateral ballast damping of the sleepers under each wheelset (default 0)")
 
 
 def rail_support(args: argparse.Namespace) -> tuple[Any, dict[str, Any] | None]:
@@ -85,13 +96,20 @@ def rail_support(args: argparse.Namespace) -> tuple[Any, dict[str, Any] | None]:
     )
     from mbs.vehicles.layouts import RailSupport
 
-    check_range(args, (("track_damping_kNs_m", 0.0, 1e5), ("seat_spacing_mm", 100.0, 2000.0)))
+    check_range(args, (("track_damping_kNs_m", 0.0, 1e5), ("seat_spacing_mm", 100.0, 2000.0),
+                       ("sleeper_mass_kg", 1.0, 1e4), ("sleeper_damping_kNs_m", 0.0, 1e5)))
     if args.track_mass_kg is not None:
         check_range(args, (("track_mass_kg", 0.0, 1e4),))
     k_track, k_seat = args.track_lateral_kN_mm, args.fastening_lateral_kN_mm
     for opt, v in (("--track-lateral-kN-mm", k_track), ("--fastening-lateral-kN-mm", k_seat)):
         if v is not None and not (math.isfinite(v) and 0.1 <= v <= 1e4):
             raise InputError(f"{opt}: {v:g} is outside 0.1..10000")
+    k_sleeper = args.sleeper_lateral_kN_mm
+    if k_sleeper is not None:
+        if k_seat is None:
+            raise InputError("--sleeper-lateral-kN-mm needs --fastening-lateral-kN-mm (the "
+                             "fastenings between the rails and the sleepers)")
+        check_range(args, (("sleeper_lateral_kN_mm", 0.1, 1e4),))
     if k_track is None and k_seat is None:
         return None, None
     EI = rail_lateral_EI(args.track_rail)
@@ -113,4 +131,33 @@ def rail_support(args: argparse.Namespace) -> tuple[Any, dict[str, Any] | None]:
     block.update(rail=args.track_rail, rail_lateral_EI_N_m2=EI, beta_1_per_m=beta,
                  rail_head_lateral_kN_per_mm=k / 1e6, rail_mass_kg=mass,
                  rail_damping_kNs_per_m=args.track_damping_kNs_m)
-    return RailSupport(k, mass, args.track_damping_kNs_m * 1e3), block
+    if k_sleeper is None:
+        return RailSupport(k, mass, args.track_damping_kNs_m * 1e3), block
+    return _on_sleepers(args, k_seat * 1e6, k_sleeper * 1e6, EI, mass, block)
+
+
+def _on_sleepers(args: argparse.Namespace, k_seat: float, k_sleeper: float, EI: float, mass: float,
+                 block: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+    """The RailSupport with the lumped sleepers (:mod:`mbs.track.sleeper_layer`) and its JSON
+    ``sleepers`` block."""
+    from mbs.track.sleeper_layer import lumped_sleepers
+    from mbs.vehicles.layouts import RailSupport, SleeperSupport
+
+    spacing = args.seat_spacing_mm * 1e-3
+    lump = lumped_sleepers(k_seat, k_sleeper, spacing, EI)
+    m_sl = lump.sleeper_mass(args.sleeper_mass_kg, spacing)
+    block["sleepers"] = {
+        "sleeper_lateral_kN_per_mm": k_sleeper / 1e6, "sleeper_mass_kg": args.sleeper_mass_kg,
+        "spacing_mm": args.seat_spacing_mm,
+        "method": "both rails on their fastenings on sleepers rigid across the track, each on its "
+                  "ballast; one sleeper coordinate under each wheelset (mbs/track/sleeper_layer.py)",
+        "gauge_point_stiffness_kN_per_mm": lump.antisymmetric / 1e6,
+        "symmetric_point_stiffness_kN_per_mm": lump.symmetric / 1e6,
+        "sleeper_share_rho": lump.rho, "beta_symmetric_1_per_m": lump.beta_symmetric,
+        "springs_kN_per_mm": {"head_to_ground": lump.head_to_ground / 1e6,
+                              "head_to_sleeper": lump.head_to_sleeper / 1e6,
+                              "sleeper_to_ground": lump.sleeper_to_ground / 1e6},
+        "moving_mass_kg": m_sl, "damping_kNs_per_m": args.sleeper_damping_kNs_m}
+    sleepers = SleeperSupport(lump.head_to_sleeper, lump.sleeper_to_ground, m_sl,
+                              args.sleeper_damping_kNs_m * 1e3)
+    return RailSupport(lump.head_to_ground, mass, args.track_damping_kNs_m * 1e3, sleepers), block

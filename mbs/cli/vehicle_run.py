@@ -109,7 +109,7 @@ def compute(args: argparse.Namespace) -> tuple[dict[str, Any], Any]:
     from mbs.vehicles.layouts import lateral_model
     from mbs.vehicles.recipe import load_vehicle
     from mbs.vehicles.wheelset_forces import WheelsetForces
-    from mbs.vehicles.wheelset_table import wheelset_table
+    from mbs.vehicles.wheelset_table import HEADS_EXTENSION, wheelset_table
 
     check_range(args, (("speed_kmh", 1.0, 600.0), ("length_m", 10.0, 1e5), ("ramp_m", 0.0, 1e3),
                        ("creep_factor", 1e-3, 10.0)))
@@ -123,10 +123,12 @@ def compute(args: argparse.Namespace) -> tuple[dict[str, Any], Any]:
     load = recipe.axle_load()
     rails, track = rail_support(args)
     model = lateral_model(recipe, args.layout, None, rails=rails)   # masses and suspension only
-    table = wheelset_table(setup, load, motions)
+    table = wheelset_table(setup, load, motions, extension=0.0 if rails is None else HEADS_EXTENSION)
     forces = WheelsetForces(table, model=args.creep_model, spin=args.spin,
                             creep_factor=args.creep_factor)
-    conicity = equivalent_conicity(table.y, table.right[0] - table.left[0], 3e-3)
+    lo, hi = table.climb_limits
+    inside = (table.y >= lo) & (table.y <= hi)        # both wheels on the same rails
+    conicity = equivalent_conicity(table.y[inside], (table.right[0] - table.left[0])[inside], 3e-3)
     curve = None
     if args.radius_m is not None:
         from mbs.track.curve import Curve
@@ -145,7 +147,9 @@ def compute(args: argparse.Namespace) -> tuple[dict[str, Any], Any]:
             "equivalent_conicity": conicity, **res.summary(),
             "model": "lateral-yaw bodies with linear suspension in track-following coordinates, "
                      + ("rigid rails" if rails is None else "co-running rail heads (a lateral mass, "
-                        "spring and damper under each wheel)") + " displaced by the alignment, "
+                        "spring and damper under each wheel"
+                        + ("; both on the sleepers under their wheelset" if rails.sleepers else "")
+                        + ")") + " displaced by the alignment, "
                      "rigid contact tabulated over y (one "
                      "point per wheel; vertical wheel loads W / 2"
                      + (", in a curve moved by the quasi-static load transfer of the bodies' centre heights"
@@ -157,10 +161,11 @@ def compute(args: argparse.Namespace) -> tuple[dict[str, Any], Any]:
 
 def _csv(path: Path, res: Any) -> Path:
     """The time series: t, speed, per wheelset y, y_rail, psi, the wheels' Y (and its rail heads'
-    displacements), per vehicle body the lateral and yaw accelerations (SI, one header row)."""
+    and sleepers' displacements), per vehicle body the lateral and yaw accelerations (SI, one header row)."""
     import numpy as np
 
     from cadfem.atomic import atomic_path
+    from mbs.vehicles.lateral_model import TRACK_KINDS
 
     r, m = res.run, res.model
     cols, names = [r.t, r.speed], ["t_s", "speed_m_per_s"]
@@ -171,8 +176,11 @@ def _csv(path: Path, res: Any) -> Path:
         if r.rail_head is not None:
             cols += [r.rail_head[:, k, 0], r.rail_head[:, k, 1]]
             names += [f"{tag}_rail_head_right_m", f"{tag}_rail_head_left_m"]
+        if r.sleeper is not None:
+            cols.append(r.sleeper[:, k])
+            names.append(f"{tag}_sleeper_y_m")
     for i, b in enumerate(m.bodies):
-        if b.kind == "rail":
+        if b.kind in TRACK_KINDS:
             continue
         cols += [r.acc[:, i], r.yaw_acc[:, i]]
         names += [f"{b.name.replace(' ', '')}_ay_m_per_s2", f"{b.name.replace(' ', '')}_yaw_acc_rad_per_s2"]
@@ -211,6 +219,16 @@ def handler(args: argparse.Namespace) -> int:
                       f"{w['rail_head']['gauge_widening_max_mm']:.3f}") for w in data["wheelsets"]],
                     title=f"rail heads on {t['rail_head_lateral_kN_per_mm']:.1f} kN/mm, "
                           f"{t['rail_mass_kg']:.1f} kg each")
+        if "sleepers" in t:
+            sl = t["sleepers"]
+            print_table(("wheelset", "sleeper_rms_mm", "sleeper_p95_mm", "sleeper_max_mm",
+                         "head_on_sleeper_p95_R/L_mm"),
+                        [(w["name"], *(f"{w['sleeper'][key]:.3f}" for key in
+                                       ("lateral_rms_mm", "lateral_p95_mm", "lateral_max_mm")),
+                          " / ".join(f"{v:.3f}" for v in w["sleeper"]["rail_head_on_sleeper_p95_mm"]))
+                         for w in data["wheelsets"]],
+                        title=f"sleepers on {sl['sleeper_lateral_kN_per_mm']:g} kN/mm each, "
+                              f"{sl['moving_mass_kg']:.0f} kg moving under each wheelset")
     c = data.get("curve")
     if c is not None:
         print_table(("wheelset", "lateral_mm", "angle_of_attack_mrad", "Y_mean_R/L_kN", "guiding_mean_kN"),
@@ -231,14 +249,16 @@ def handler(args: argparse.Namespace) -> int:
 SWEEP_OUTPUTS = ("axle_box_lateral_rms_max_m_per_s2", "axle_box_lateral_max_m_per_s2",
                  "carbody_lateral_rms_m_per_s2", "Y_max_kN", "guiding_force_max_kN", "Y_over_Q_max",
                  "derailed", "rail_head_lateral_p95_max_mm", "rail_head_lateral_max_mm",
-                 "gauge_widening_max_mm", "n_mv_lateral_max", "prudhomme_ratio")
+                 "gauge_widening_max_mm", "sleeper_lateral_p95_max_mm", "sleeper_lateral_max_mm",
+                 "n_mv_lateral_max", "prudhomme_ratio")
 
 
 def sweep_case(params: dict[str, str]) -> dict[str, float | None]:
     """One vehicle run for the parameter sweeps (picklable, top level): the `pipeline.py
     vehicle-run` option names without dashes -> their values as typed; returns SWEEP_OUTPUTS
     (the largest over the wheelsets; the carbody's RMS None without a carbody; derailed 1 / 0;
-    the rail heads' figures, the largest over the wheels, None on rigid rails; the largest lateral
+    the rail heads' figures, the largest over the wheels, None on rigid rails; the sleepers'
+    largest 95th percentile and largest displacement, None without sleepers; the largest lateral
     N_MV term over the carbody floor's positions, None without a carbody or 5 s past the ramp;
     the largest 2 m guiding force over Prud'homme's limit)."""
     from mbs.sweep.stage_options import stage_options
@@ -257,11 +277,18 @@ def sweep_case(params: dict[str, str]) -> dict[str, float | None]:
 
 
 def _head_outputs(ws: list[dict[str, Any]]) -> dict[str, float | None]:
-    """The rail heads' sweep outputs: the largest over the wheelsets (None on rigid rails)."""
+    """The rail heads' and sleepers' sweep outputs: the largest over the wheelsets (None on rigid
+    rails, or without sleepers)."""
     heads = [w["rail_head"] for w in ws if "rail_head" in w]
-    if not heads:
-        return dict.fromkeys(("rail_head_lateral_p95_max_mm", "rail_head_lateral_max_mm",
-                              "gauge_widening_max_mm"))
-    return {"rail_head_lateral_p95_max_mm": max(max(h["lateral_p95_mm"]) for h in heads),
-            "rail_head_lateral_max_mm": max(max(h["lateral_max_mm"]) for h in heads),
-            "gauge_widening_max_mm": max(h["gauge_widening_max_mm"] for h in heads)}
+    sleepers = [w["sleeper"] for w in ws if "sleeper" in w]
+    out: dict[str, float | None] = dict.fromkeys(
+        ("rail_head_lateral_p95_max_mm", "rail_head_lateral_max_mm", "gauge_widening_max_mm",
+         "sleeper_lateral_p95_max_mm", "sleeper_lateral_max_mm"))
+    if heads:
+        out.update(rail_head_lateral_p95_max_mm=max(max(h["lateral_p95_mm"]) for h in heads),
+                   rail_head_lateral_max_mm=max(max(h["lateral_max_mm"]) for h in heads),
+                   gauge_widening_max_mm=max(h["gauge_widening_max_mm"] for h in heads))
+    if sleepers:
+        out.update(sleeper_lateral_p95_max_mm=max(s["lateral_p95_mm"] for s in sleepers),
+                   sleeper_lateral_max_mm=max(s["lateral_max_mm"] for s in sleepers))
+    return out

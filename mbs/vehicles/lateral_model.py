@@ -4,7 +4,8 @@ Every vehicle body moves in the track plane with two coordinates, the lateral di
 (+ to the right) and the yaw angle psi [rad] (about z down: + nose to the right;
 docs/conventions.md), about its centre at the longitudinal position X [m] (+ forward). A rail
 head (kind ``rail``) has the lateral coordinate only: the rail under one wheel, on its lateral
-support. Coordinates are ordered body by body, (y, psi) or (y).
+support; so has a ``sleeper`` body, the sleepers under one wheelset that both its rail heads
+stand on (:mod:`mbs.track.sleeper_layer`). Coordinates are ordered body by body, (y, psi) or (y).
 
 Suspension elements join two bodies (or a body and the ground, index -1, which moves along
 the track with the vehicle) at a longitudinal position X_e: a lateral spring / damper acting on
@@ -40,8 +41,11 @@ from mbs.contact.linear_contact import LinearContact
 
 GROUND = -1
 """Body index of the track-following ground in a suspension element."""
-KINDS = ("wheelset", "frame", "carbody", "rail")
-"""Body kinds; a ``rail`` head has no yaw coordinate."""
+KINDS = ("wheelset", "frame", "carbody", "rail", "sleeper")
+"""Body kinds; a ``rail`` head and a ``sleeper`` body have no yaw coordinate."""
+TRACK_KINDS = ("rail", "sleeper")
+"""The track's bodies: lateral only, co-running with a wheelset, no inertial force in curves and
+no weight on the wheels."""
 
 
 @dataclass(frozen=True)
@@ -120,11 +124,11 @@ class LateralModel:
         self.wheelsets = np.array([i for i, b in enumerate(self.bodies) if b.kind == "wheelset"])
         if self.wheelsets.size == 0:
             raise InputError("lateral model: no wheelset, nothing meets the rails")
-        width = np.array([1 if b.kind == "rail" else 2 for b in self.bodies])
+        width = np.array([1 if b.kind in TRACK_KINDS else 2 for b in self.bodies])
         self.iy = np.concatenate([[0], np.cumsum(width)[:-1]])
         """(nb,) index of each body's y coordinate"""
         self.ipsi = np.where(width == 2, self.iy + 1, -1)
-        """(nb,) index of each body's psi coordinate, -1 for a rail head"""
+        """(nb,) index of each body's psi coordinate, -1 for a rail head or sleeper body"""
         self.n = int(width.sum())
         diag = np.zeros(self.n)
         diag[self.iy] = [b.mass for b in self.bodies]
@@ -138,8 +142,9 @@ class LateralModel:
                                      f"{r}, which is not a rail head")
         for s in self.springs:
             if (s.yaw_stiffness or s.yaw_damping) and any(
-                    j >= 0 and self.bodies[j].kind == "rail" for j in (s.a, s.b)):
-                raise InputError(f"lateral model: element {s.name!r} has yaw terms on a rail head")
+                    j >= 0 and self.bodies[j].kind in TRACK_KINDS for j in (s.a, s.b)):
+                raise InputError(f"lateral model: element {s.name!r} has yaw terms on a rail head "
+                                 "or sleeper body")
         self.load_shares = np.zeros((n, self.wheelsets.size))
         """(nb, nw) each body's share of its weight on each wheelset"""
         column = {int(w): k for k, w in enumerate(self.wheelsets)}
@@ -200,13 +205,14 @@ class LateralModel:
         along s): a body's straight axis leaves the curved centreline by kappa alpha^2 / 2 at an
         arm alpha, and the track's tangent turns by kappa dX between two bodies
         (docs/vehicles.md). A rail head feels no inertial force: its material stands still on
-        the curved track (its mass is that of the deflection that runs along with the wheel).
+        the curved track (its mass is that of the deflection that runs along with the wheel), nor
+        does a sleeper body.
         Leading axes (e.g. output times) broadcast."""
         from mbs.track.curve import GRAVITY
 
         kb, pb = np.asarray(kappa_bodies, dtype=float), np.asarray(phi_bodies, dtype=float)
         f = np.zeros(kb.shape[:-1] + (self.n,))
-        m = np.array([0.0 if b.kind == "rail" else b.mass for b in self.bodies])
+        m = np.array([0.0 if b.kind in TRACK_KINDS else b.mass for b in self.bodies])
         f[..., self.iy] -= m * (speed * speed * kb - GRAVITY * pb)
         k = np.asarray(kappa_elements, dtype=float)
         kd = speed * np.asarray(kappa_rate_elements, dtype=float)
@@ -229,7 +235,7 @@ class LateralModel:
         if not (math.isfinite(half_span) and half_span > 0.0):
             raise InputError(f"load transfer: the half span must be positive, got {half_span!r} m")
         kb, pb = np.asarray(kappa_bodies, dtype=float), np.asarray(phi_bodies, dtype=float)
-        m = np.array([0.0 if b.kind == "rail" else b.mass for b in self.bodies])
+        m = np.array([0.0 if b.kind in TRACK_KINDS else b.mass for b in self.bodies])
         h = np.array([b.height for b in self.bodies])
         moment = -m * h * (speed * speed * kb - GRAVITY * pb)
         return moment @ self.load_shares / (2.0 * half_span)

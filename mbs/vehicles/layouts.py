@@ -11,7 +11,10 @@ Each primary suspension is two axle boxes at +-b1 (lateral k_y, longitudinal k_x
 
 The rails are rigid, or (``rails``: :class:`RailSupport`) each wheel runs on its own rail head
 on a lateral spring, damper and mass to the ground: the track's lateral point stiffness under a
-wheel (e.g. :func:`mbs.track.lateral_stiffness.winkler_point_stiffness` of the fastenings).
+wheel (e.g. :func:`mbs.track.lateral_stiffness.winkler_point_stiffness` of the fastenings). With
+``RailSupport.sleepers`` (:class:`SleeperSupport`) each wheelset's two heads stand also on one
+sleeper coordinate under it, on its ballast to the ground
+(:func:`mbs.track.sleeper_layer.lumped_sleepers`).
 """
 
 from __future__ import annotations
@@ -27,22 +30,49 @@ from mbs.vehicles.recipe import VehicleRecipe
 LAYOUTS = ("wheelset", "bogie", "coach")
 
 
-@dataclass(frozen=True)
-class RailSupport:
-    """The lateral support of the rail head under one wheel: ``stiffness`` [N/m] (> 0), the
-    moving ``mass`` [kg] and ``damping`` [N s/m] (both >= 0; zero: a quasi-static track)."""
+def _non_negative(what: str, obj: object, names: tuple[str, ...]) -> None:
+    for name in names:
+        v = getattr(obj, name)
+        if not (math.isfinite(v) and v >= 0.0):
+            raise InputError(f"{what} {name.replace('_', ' ')} must be >= 0, got {v!r}")
 
+
+@dataclass(frozen=True)
+class SleeperSupport:
+    """The sleepers under one wheelset as one lateral coordinate shared by its two rail heads:
+    each head on ``coupling`` [N/m] to it (> 0), it on ``stiffness`` [N/m] (> 0) to the ground,
+    its moving ``mass`` [kg] and ballast ``damping`` [N s/m] (both >= 0)."""
+
+    coupling: float
     stiffness: float
     mass: float = 0.0
     damping: float = 0.0
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.stiffness) and self.stiffness > 0.0):
-            raise InputError(f"rail head lateral stiffness must be positive, got {self.stiffness!r} N/m")
-        for name in ("mass", "damping"):
+        for name in ("coupling", "stiffness"):
             v = getattr(self, name)
-            if not (math.isfinite(v) and v >= 0.0):
-                raise InputError(f"rail head {name} must be >= 0, got {v!r}")
+            if not (math.isfinite(v) and v > 0.0):
+                raise InputError(f"sleeper support {name} must be positive, got {v!r} N/m")
+        _non_negative("sleeper", self, ("mass", "damping"))
+
+
+@dataclass(frozen=True)
+class RailSupport:
+    """The lateral support of the rail head under one wheel: ``stiffness`` [N/m] to the ground
+    (> 0; >= 0 with sleepers), the moving ``mass`` [kg] and ``damping`` [N s/m] (both >= 0;
+    zero: a quasi-static track); ``sleepers``: the sleeper coordinate under each wheelset that
+    both its heads stand on too (None: the heads on the ground only)."""
+
+    stiffness: float
+    mass: float = 0.0
+    damping: float = 0.0
+    sleepers: SleeperSupport | None = None
+
+    def __post_init__(self) -> None:
+        k = self.stiffness
+        if not (math.isfinite(k) and (k > 0.0 or (k == 0.0 and self.sleepers is not None))):
+            raise InputError(f"rail head lateral stiffness must be positive, got {self.stiffness!r} N/m")
+        _non_negative("rail head", self, ("mass", "damping"))
 
 
 def _stage(recipe: VehicleRecipe, section: str, name: str, a: int, b: int, x: float) -> PlanarSpring:
@@ -57,16 +87,27 @@ def _stage(recipe: VehicleRecipe, section: str, name: str, a: int, b: int, x: fl
 
 
 def _on_rails(bodies: list[PlanarBody], springs: list[PlanarSpring], rails: RailSupport) -> None:
-    """Put every wheelset of ``bodies`` on its own two rail heads on ``rails`` (in place)."""
+    """Put every wheelset of ``bodies`` on its own two rail heads on ``rails`` (in place), and
+    the heads on the sleeper coordinate under it where ``rails.sleepers``."""
+    sl = rails.sleepers
     for w in [i for i, b in enumerate(bodies) if b.kind == "wheelset"]:
         wheel = bodies[w]
+        if sl is not None:
+            under = len(bodies)
+            bodies.append(PlanarBody(f"sleepers under {wheel.name}", "sleeper", wheel.x, sl.mass))
+            springs.append(PlanarSpring(f"ballast under {wheel.name}", under, GROUND, wheel.x,
+                                        lateral_stiffness=sl.stiffness, lateral_damping=sl.damping))
         heads = []
         for side in ("right", "left"):
             heads.append(len(bodies))
             bodies.append(PlanarBody(f"{side} rail under {wheel.name}", "rail", wheel.x, rails.mass))
-            springs.append(PlanarSpring(f"{side} rail support under {wheel.name}", heads[-1], GROUND,
-                                        wheel.x, lateral_stiffness=rails.stiffness,
-                                        lateral_damping=rails.damping))
+            if rails.stiffness > 0.0 or rails.damping > 0.0:
+                springs.append(PlanarSpring(f"{side} rail support under {wheel.name}", heads[-1],
+                                            GROUND, wheel.x, lateral_stiffness=rails.stiffness,
+                                            lateral_damping=rails.damping))
+            if sl is not None:
+                springs.append(PlanarSpring(f"{side} fastenings under {wheel.name}", heads[-1], under,
+                                            wheel.x, lateral_stiffness=sl.coupling))
         bodies[w] = PlanarBody(wheel.name, wheel.kind, wheel.x, wheel.mass, wheel.yaw_inertia,
                                rails=(heads[0], heads[1]), height=wheel.height,
                                carried_by=wheel.carried_by)

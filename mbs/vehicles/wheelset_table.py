@@ -12,6 +12,14 @@ step over 0.5 deg or a rolling-radius step over 0.1 mm between neighbours: the j
 to the gauge corner, two-point contact, the flange). The table ends on each side where the
 flange's contact angle peaks: beyond it the wheel climbs its rail (derailment), which a run
 reports instead of extrapolating.
+
+On co-running rail heads (:mod:`mbs.analyses.run_in_time`) each wheel is looked up at its own
+displacement from its own head, so a wheel can pass the other wheel's flange limit by the
+dynamic gauge widening: pushed by its flange, the far head moves out. ``extension`` tabulates
+each wheel that far beyond the other's limit, solved with the other rail shifted outward by
+the excess (the other wheel held at its flange's steepest point): the track whose gauge the
+heads widened. A wheel's fields beyond its own flange limit repeat the limit's (never used: the
+run stops there).
 """
 
 from __future__ import annotations
@@ -34,6 +42,9 @@ MIN_CURVATURE_RATIO = 1e-3
 contact evaluator does: nearly conformal contacts become very wide Hertz ellipses)."""
 FLANGE_ANGLE = math.radians(45.0)
 """A contact angle peak above this ends the table: the flange's steepest point."""
+HEADS_EXTENSION = 5e-3
+"""The extension [m] the runs on co-running rail heads take (module docstring): 5 mm of dynamic
+gauge widening, e.g. 40 kN of flange force on a head of 8 kN/mm."""
 
 
 @dataclass(frozen=True)
@@ -43,6 +54,8 @@ class WheelsetTable:
     y : (n,) increasing lateral displacements [m]
     right, left : (len(FIELDS), n) fields of :data:`FIELDS` for the right and left wheel
     r0 : centred rolling radius [m]; axle_load : W [N]
+    climb : (left, right) the displacements [m] where the left / right wheel's flange is at its
+        steepest (the wheel climbs beyond); None: the grid's ends (a table without extension)
     """
 
     y: np.ndarray
@@ -52,15 +65,23 @@ class WheelsetTable:
     axle_load: float
     wheel: str = ""
     rail: str = ""
+    climb: tuple[float, float] | None = None
+
+    @property
+    def climb_limits(self) -> tuple[float, float]:
+        """(left, right): where the left / right wheel climbs its rail [m]."""
+        return self.climb if self.climb is not None else (float(self.y[0]), float(self.y[-1]))
 
     def lookup(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(right, left), each (len(FIELDS), *y.shape): the fields at displacements ``y`` [m]
-        (linear between samples); raises SolverError outside the table (a climbing flange)."""
+        """(right, left), each (len(FIELDS), *y.shape): the fields of both wheels at the
+        wheelset's displacements ``y`` [m] from both rails (linear between samples); raises
+        SolverError beyond a flange's steepest point (a climbing wheel)."""
         y = np.asarray(y, dtype=float)
-        if y.size and (y.min() < self.y[0] or y.max() > self.y[-1]):
-            bad = y.max() if y.max() > self.y[-1] else y.min()
+        lo, hi = self.climb_limits
+        if y.size and (y.min() < lo or y.max() > hi):
+            bad = y.max() if y.max() > hi else y.min()
             raise SolverError(f"wheelset at y = {bad * 1e3:.2f} mm is beyond the flange's steepest "
-                              f"point ({self.y[0] * 1e3:.2f} .. {self.y[-1] * 1e3:.2f} mm): the wheel "
+                              f"point ({lo * 1e3:.2f} .. {hi * 1e3:.2f} mm): the wheel "
                               "climbs its rail (derailment)")
         right = np.stack([np.interp(y, self.y, f) for f in self.right])
         left = np.stack([np.interp(y, self.y, f) for f in self.left])
@@ -96,8 +117,9 @@ def _sample(setup: WheelsetOnTrack, y: float, motions: Sequence[RailMotion], hal
 def wheelset_table(setup: WheelsetOnTrack, axle_load: float,
                    motions: Sequence[RailMotion] = (NO_MOTION, NO_MOTION),
                    material: ContactMaterial | None = None, step: float = 1e-4,
-                   y_max: float = 0.012) -> WheelsetTable:
-    """The table of ``setup``'s wheelset under ``axle_load`` W [N] (see the module docstring)."""
+                   y_max: float = 0.012, extension: float = 0.0) -> WheelsetTable:
+    """The table of ``setup``'s wheelset under ``axle_load`` W [N], each wheel ``extension`` [m]
+    beyond the other's flange limit (see the module docstring)."""
     material = material or ContactMaterial()
     if not (math.isfinite(axle_load) and axle_load > 0.0):
         raise InputError(f"axle load must be positive, got {axle_load!r} N")
@@ -138,5 +160,39 @@ def wheelset_table(setup: WheelsetOnTrack, axle_load: float,
         raise SolverError(f"no rigid contact between y = {ys[np.argmax(gaps)] * 1e3:.2f} and "
                           f"{ys[np.argmax(gaps) + 1] * 1e3:.2f} mm on this track")
     r0 = 0.5 * (np.interp(0.0, ys, vals[:, 0, 0]) + np.interp(0.0, ys, vals[:, 1, 0]))
+    climb = None
+    if extension > 0.0:
+        climb = (float(ys[0]), float(ys[-1]))
+        ys, vals = _extended(setup, ys, vals, motions, half, material, step, extension)
     return WheelsetTable(ys, np.ascontiguousarray(vals[:, 0, :].T), np.ascontiguousarray(vals[:, 1, :].T),
-                         float(r0), float(axle_load), setup.wheel.name, setup.rail.name)
+                         float(r0), float(axle_load), setup.wheel.name, setup.rail.name, climb)
+
+
+def _extended(setup: WheelsetOnTrack, ys: np.ndarray, vals: np.ndarray,
+              motions: Sequence[RailMotion], half_load: float, material: ContactMaterial,
+              step: float, extension: float) -> tuple[np.ndarray, np.ndarray]:
+    """(ys, vals) with each wheel tabulated up to ``extension`` beyond the other wheel's limit:
+    the right wheel below ys[0] on a left rail shifted outward by the excess, the left wheel
+    above ys[-1] likewise (module docstring); stops where the rigid solve finds no contact."""
+    from dataclasses import replace
+
+    if not (math.isfinite(extension) and 0.0 < extension <= 0.02):
+        raise InputError(f"contact table extension must lie in 0 .. 20 mm, got {extension!r} m")
+    m = round(extension / step)
+    below, above = [], []
+    for sign, own, other, edge, rows in ((-1.0, 0, 1, ys[0], below), (1.0, 1, 0, ys[-1], above)):
+        for i in range(1, m + 1):
+            y = float(edge + sign * i * step)
+            moved = list(motions)
+            moved[other] = replace(motions[other], shift=motions[other].shift + i * step)
+            s = _sample(setup, y, moved, half_load, material)
+            if s is None:
+                break
+            row = vals[0 if sign < 0 else -1].copy()     # the other wheel held at its limit
+            row[own] = s[own]
+            rows.append((y, row))
+    below.reverse()
+    y_all = np.concatenate([[y for y, _ in below], ys, [y for y, _ in above]])
+    v_all = np.concatenate([np.array([r for _, r in below]).reshape(-1, *vals.shape[1:]), vals,
+                            np.array([r for _, r in above]).reshape(-1, *vals.shape[1:])])
+    return y_all, v_all
