@@ -25,8 +25,10 @@ METHOD_TEXT = {
 }
 
 
-def add_profile_args(parser: argparse.ArgumentParser) -> None:
-    """Wheel / rail / track options shared by the conicity and contact-point stages."""
+def add_profile_args(parser: argparse.ArgumentParser, wheel_radius_mm: float | None = 460.0,
+                     wheel_radius_help: str = "default 460") -> None:
+    """Wheel / rail / track options shared by the conicity and contact-point stages (the vehicle
+    stages leave ``--wheel-radius-mm`` None by default: the vehicle recipe's, or 460)."""
     parser.add_argument("--wheel", default="s1002", metavar="s1002|FILE.csv",
                         help="wheel profile (default s1002; CSV: y = s from the tape circle, "
                              "+ field side, z = radius increase, mm)")
@@ -37,8 +39,9 @@ def add_profile_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--gauge-mm", type=float, default=1435.0, help="track gauge (default 1435)")
     parser.add_argument("--flange-back-mm", type=float, default=1360.0,
                         help="flange-back spacing of the wheelset (default 1360)")
-    parser.add_argument("--wheel-radius-mm", type=float, default=460.0,
-                        help="nominal rolling radius at the tape circle (default 460)")
+    parser.add_argument("--wheel-radius-mm", type=float,
+                        default=wheel_radius_mm,
+                        help=f"nominal rolling radius at the tape circle ({wheel_radius_help})")
     parser.add_argument("--rail-shift-mm", type=float, default=0.0,
                         help="lateral shift of both rail heads, + outward (default 0)")
     parser.add_argument("--rail-roll-deg", type=float, default=0.0,

@@ -91,10 +91,8 @@ def compute(args: argparse.Namespace) -> dict[str, Any]:
     """The critical-speed.json content from the parsed options."""
     from cadfem.errors import InputError
     from mbs.analyses.critical_speed import run_critical_speed
-    from mbs.cli.conicity import setup_from_args
-    from mbs.cli.vehicle_args import check_range, rail_support
+    from mbs.cli.vehicle_args import check_range, rail_support, vehicle_setup
     from mbs.contact.linear_contact import linear_contact
-    from mbs.vehicles.recipe import load_vehicle
 
     check_range(args, (("amplitude_mm", 0.1, 10.0), ("creep_factor", 1e-3, 10.0),
                        ("speed_min_kmh", 1.0, 2000.0), ("speed_max_kmh", 1.0, 2000.0)))
@@ -102,8 +100,7 @@ def compute(args: argparse.Namespace) -> dict[str, Any]:
         raise InputError("--speed-min-kmh must be below --speed-max-kmh")
     if not 2 <= args.steps <= 5000:
         raise InputError(f"--steps: {args.steps} is outside 2..5000")
-    setup, motions = setup_from_args(args)
-    recipe = load_vehicle(args.vehicle)
+    recipe, setup, motions = vehicle_setup(args)
     rails, track = rail_support(args)
     contact = linear_contact(setup, recipe.axle_load(), args.amplitude_mm * 1e-3, motions,
                              creep=args.creep_at)

@@ -17,14 +17,28 @@ def add_vehicle_args(parser: argparse.ArgumentParser) -> None:
     """Profile options, ``--vehicle`` and ``--layout``."""
     from mbs.cli.conicity import add_profile_args
     from mbs.vehicles.layouts import LAYOUTS
-    from mbs.vehicles.recipe import DEFAULT
+    from mbs.vehicles.recipe import BUILT_IN, DEFAULT
 
-    add_profile_args(parser)
-    parser.add_argument("--vehicle", default=DEFAULT, metavar="passenger-coach|FILE.toml",
+    add_profile_args(parser, None, "default: the vehicle recipe's [wheelset] rolling_radius_m, or 460")
+    parser.add_argument("--vehicle", default=DEFAULT, metavar="|".join(BUILT_IN) + "|FILE.toml",
                         help=f"vehicle recipe (default {DEFAULT}; docs/vehicles.md)")
     parser.add_argument("--layout", default="coach", choices=LAYOUTS,
                         help="the whole coach (default), one bogie under a fixed carbody, or one "
                              "wheelset in a fixed frame")
+
+
+def vehicle_setup(args: argparse.Namespace) -> tuple[Any, Any, Any]:
+    """(recipe, WheelsetOnTrack, rail motions) of the vehicle options: the wheel's nominal
+    radius is ``--wheel-radius-mm`` if given, else the recipe's ``[wheelset] rolling_radius_m``,
+    else 460 mm."""
+    from mbs.cli.conicity import setup_from_args
+    from mbs.vehicles.recipe import load_vehicle
+
+    recipe = load_vehicle(args.vehicle)
+    if args.wheel_radius_mm is None:
+        args.wheel_radius_mm = recipe.rolling_radius() * 1e3
+    setup, motions = setup_from_args(args)
+    return recipe, setup, motions
 
 
 def add_creep_args(parser: argparse.ArgumentParser | argparse._ArgumentGroup,

@@ -103,11 +103,9 @@ def compute(args: argparse.Namespace) -> tuple[dict[str, Any], Any]:
     """(the vehicle-run.json content, the :class:`mbs.analyses.vehicle_run.VehicleRun`)."""
     from cadfem.errors import InputError
     from mbs.analyses.vehicle_run import vehicle_run
-    from mbs.cli.conicity import setup_from_args
-    from mbs.cli.vehicle_args import check_range, rail_support
+    from mbs.cli.vehicle_args import check_range, rail_support, vehicle_setup
     from mbs.contact.conicity import equivalent_conicity
     from mbs.vehicles.layouts import lateral_model
-    from mbs.vehicles.recipe import load_vehicle
     from mbs.vehicles.wheelset_forces import WheelsetForces
     from mbs.vehicles.wheelset_table import HEADS_EXTENSION, wheelset_table
 
@@ -117,8 +115,7 @@ def compute(args: argparse.Namespace) -> tuple[dict[str, Any], Any]:
         raise InputError(f"--harmonics: {args.harmonics} is outside 1..100000")
     if args.length_m <= args.ramp_m:
         raise InputError(f"--length-m {args.length_m:g} must exceed --ramp-m {args.ramp_m:g}")
-    setup, motions = setup_from_args(args)
-    recipe = load_vehicle(args.vehicle)
+    recipe, setup, motions = vehicle_setup(args)
     alignment, block = _alignment(args)
     load = recipe.axle_load()
     rails, track = rail_support(args)
@@ -217,8 +214,11 @@ def handler(args: argparse.Namespace) -> int:
                     [(w["name"], *(" / ".join(f"{v:.3f}" for v in w["rail_head"][key])
                                    for key in ("lateral_rms_mm", "lateral_p95_mm", "lateral_max_mm")),
                       f"{w['rail_head']['gauge_widening_max_mm']:.3f}") for w in data["wheelsets"]],
-                    title=f"rail heads on {t['rail_head_lateral_kN_per_mm']:.1f} kN/mm, "
-                          f"{t['rail_mass_kg']:.1f} kg each")
+                    title=f"rail heads on {t['rail_head_lateral_kN_per_mm']:.1f} kN/mm"
+                          + (f" (pushed apart; alike, through the sleepers, "
+                             f"{t['sleepers']['symmetric_point_stiffness_kN_per_mm']:.1f})"
+                             if "sleepers" in t else "")
+                          + f", {t['rail_mass_kg']:.1f} kg each")
         if "sleepers" in t:
             sl = t["sleepers"]
             print_table(("wheelset", "sleeper_rms_mm", "sleeper_p95_mm", "sleeper_max_mm",

@@ -19,7 +19,8 @@ from mbs.track.curve import GRAVITY
 from mbs.track.recipe import check_numbers, check_tables
 
 RECIPES_DIR = Path(__file__).resolve().parent / "recipes"
-BUILT_IN = {"passenger-coach": RECIPES_DIR / "passenger_coach.toml"}
+BUILT_IN = {"passenger-coach": RECIPES_DIR / "passenger_coach.toml",
+            "locomotive-bobo": RECIPES_DIR / "locomotive_bobo.toml"}
 DEFAULT = "passenger-coach"
 
 _SPRINGS = {"lateral_N_per_m": (0.0, 1e10), "longitudinal_N_per_m": (0.0, 1e10),
@@ -39,6 +40,9 @@ BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
     **{("secondary", k): b for k, b in _SPRINGS.items()},
 }
 SECTIONS = ("vehicle", "wheelset", "bogie", "carbody", "primary", "secondary")
+ROLLING_RADIUS = ("wheelset", "rolling_radius_m")
+"""Optional: the wheels' nominal rolling radius [m] (0.2 .. 0.7); left out, 0.46 m."""
+DEFAULT_ROLLING_RADIUS = 0.46
 HEIGHTS = {(section, "centre_height_m"): (0.0, 5.0) for section in ("wheelset", "bogie", "carbody")}
 """Optional: each body's centre of gravity above the rail plane [m], for the quasi-static load
 transfer in curves (all three or none; left out, the wheel loads stay constant)."""
@@ -71,6 +75,10 @@ class VehicleRecipe:
         """Centre height above the rail plane [m] of ``section``'s body (0 without heights)."""
         return float(self.data[section].get("centre_height_m", 0.0)) if self.has_heights else 0.0
 
+    def rolling_radius(self) -> float:
+        """The wheels' nominal rolling radius [m]: ``[wheelset] rolling_radius_m``, or 0.46."""
+        return float(self.data["wheelset"].get(ROLLING_RADIUS[1], DEFAULT_ROLLING_RADIUS))
+
     def axle_load(self) -> float:
         """Static vertical load of one wheelset on the rails [N]: carbody over four axles, each
         bogie over its two, and the wheelset's own weight (``GRAVITY`` of mbs/track/curve.py)."""
@@ -99,4 +107,6 @@ def load_vehicle(name_or_path: str | Path = DEFAULT) -> VehicleRecipe:
         raise InputError(f"{path}: {', '.join(given)} given without the other centre heights: give "
                          "[wheelset], [bogie] and [carbody] centre_height_m, or none")
     check_numbers(data, {k: b for k, b in HEIGHTS.items() if given}, str(path))
+    if ROLLING_RADIUS[1] in data["wheelset"]:
+        check_numbers(data, {ROLLING_RADIUS: (0.2, 0.7)}, str(path))
     return VehicleRecipe(path=path, data=data)
