@@ -139,10 +139,11 @@ def test_flanging_on_rail_heads_needs_the_extended_table(s1002_table):
     model = lateral_model(load_vehicle(), "bogie", None, rails=_on_sleepers())
     curve = Curve(400.0, 0.0, 20.0, 40.0)
     stopped = run_in_time(model, WheelsetForces(plain), 80 / 3.6, 4.0, kick=0.0, curve=curve)
-    assert stopped.derailed is not None and "extension" in stopped.derailed
-    assert "climbs" not in stopped.derailed
+    assert stopped.derailed is None                       # not a derailment
+    assert stopped.stopped is not None and "extension" in stopped.stopped
+    assert stopped.t[-1] < 3.9
     on = run_in_time(model, WheelsetForces(s1002_table), 80 / 3.6, 4.0, kick=0.0, curve=curve)
-    assert on.derailed is None
+    assert on.derailed is None and on.stopped is None and on.t[-1] == pytest.approx(4.0)
     u_right = on.y - on.rail_head[..., 0]
     assert u_right.min() < lo                              # the extension was used
 

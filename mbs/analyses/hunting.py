@@ -32,7 +32,8 @@ class NonlinearCriticalSpeed:
     """The ramp-down result: ``speed`` [m/s] (None unless ``status`` is ``critical``; else
     ``stable``: no sustained hunting at the start speed (the kick decays: start higher),
     ``hunting``: it lasted to the end speed,
-    ``derailed``: a flange climbed, ``run.derailed`` says where), the ``run`` and the leading
+    ``derailed``: a flange climbed, ``run.derailed`` says where; ``stopped``: the run ended early
+    otherwise, ``run.stopped`` says why), the ``run`` and the leading
     wheelset's amplitude per window (``window_speed`` [m/s], ``amplitude`` [m])."""
 
     speed: float | None
@@ -85,6 +86,8 @@ def nonlinear_critical_speed(model: LateralModel, forces: WheelsetForces, v_star
     v, amp = amplitude_windows(run, window)
     if run.derailed:
         return NonlinearCriticalSpeed(None, "derailed", run, v, amp, threshold)
+    if run.stopped:
+        return NonlinearCriticalSpeed(None, "stopped", run, v, amp, threshold)
     after = run.t[::_window_samples(run, window)][:v.size] >= settle
     hunting = amp > threshold
     i = int(np.flatnonzero(~after)[-1]) if (~after).any() else 0   # the settling's last window

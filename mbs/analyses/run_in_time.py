@@ -119,6 +119,9 @@ class TimeRun:
     y, psi : (nt, nw) lateral displacement [m] and yaw [rad] of each wheelset (model order)
     Y : (nt, nw, 2) lateral force of the right / left wheel on the wheelset [N]
     derailed : None, or the message of the flange climb that ended the run early
+    stopped : None, or the message of another early end: a wheel used up the contact table's
+        extension beyond the other wheel's flange (co-running heads widened the gauge further;
+        not a derailment)
     y_rail : (nt, nw) the rails' lateral alignment under each wheelset [m] (zeros: straight)
     acc : (nt, nb) lateral acceleration of every body's centre [m/s^2] (model body order)
     wear : (nt, nw, 2) wear number |Fx xi| + |Fy eta| + |Mz phi| of the right / left wheel [N]
@@ -145,6 +148,7 @@ class TimeRun:
     yaw_acc: np.ndarray | None = None
     Q: np.ndarray | None = None
     sleeper: np.ndarray | None = None
+    stopped: str | None = None
 
 
 def rail_head_coordinates(model: LateralModel) -> np.ndarray:
@@ -287,7 +291,7 @@ def run_in_time(model: LateralModel, forces: WheelsetForces, speed: float | Call
     per = t_eval.size - 1 if chunk is None else max(1, round(chunk / output_step))
     cuts = list(range(0, t_eval.size - 1, per)) + [t_eval.size - 1]
     ts_parts, z_parts = [], []
-    derailed = None
+    derailed = stopped = None
     for k, (i0, i1) in enumerate(itertools.pairwise(cuts)):
         t0, t1 = t_eval[i0], t_eval[i1]
         te = t_eval[i0 + (1 if k else 0):i1 + 1]      # a piece starts where the last one ended
@@ -309,7 +313,7 @@ def run_in_time(model: LateralModel, forces: WheelsetForces, speed: float | Call
                 derailed = (f"{where}: its flange's steepest point (the wheel climbs its rail: "
                             "derailment) or the profiles' end")
             else:
-                derailed = (f"{where}: the end of the contact table's extension beyond the other "
+                stopped = (f"{where}: the end of the contact table's extension beyond the other "
                             f"wheel's flange ({(grid[-1] - c_hi) * 1e3:.1f} mm): the rail heads "
                             "widened the gauge further (a wider extension: wheelset_table(..., "
                             "extension=...))")
@@ -319,7 +323,10 @@ def run_in_time(model: LateralModel, forces: WheelsetForces, speed: float | Call
             break
     ts = np.concatenate(ts_parts)
     sol_y = np.concatenate(z_parts, axis=1)
-    return _outputs(model, forces, v_of_t, ts, sol_y, rails(ts), curving(ts), minv, ir, derailed)
+    from dataclasses import replace
+
+    out = _outputs(model, forces, v_of_t, ts, sol_y, rails(ts), curving(ts), minv, ir, derailed)
+    return out if stopped is None else replace(out, stopped=stopped)
 
 
 def _check_loads(loads: np.ndarray, t: np.ndarray, speed: float) -> None:

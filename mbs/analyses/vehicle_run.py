@@ -153,6 +153,7 @@ class VehicleRun:
                                              if i not in ws and i not in heads},
             "nadal_limit": self.nadal,
             "derailment": r.derailed,
+            "stopped_early": r.stopped,
         }
         out["Y_over_Q_max"] = max(w["Y_over_Q_max"] for w in out["wheelsets"])
         if r.rail_head is not None:

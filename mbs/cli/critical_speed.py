@@ -168,6 +168,7 @@ def nonlinear(args: argparse.Namespace, setup: Any, motions: Any, recipe: Any, r
         "ramp_kmh": [v_from, v_to], "deceleration_m_per_s2": args.deceleration,
         "kick_mm": kick, "threshold_mm": args.threshold_mm,
         "derailment": res.run.derailed,
+        "stopped_early": res.run.stopped,
         "simulated_s": float(res.run.t[-1]),
         "max_wheel_lateral_force_kN": float(np.abs(Y).max() / 1e3) if Y.size else None,
         "amplitude": {"speed_kmh": (res.window_speed * 3.6).tolist(),
@@ -206,7 +207,8 @@ def _nonlinear_rows(nl: dict[str, Any] | None) -> list[tuple[str, str]]:
     v = nl["critical_speed_kmh"]
     return [("non-linear critical speed [km/h]",
              f"{v:.1f} ({nl['creep_model']}, ramp {nl['ramp_kmh'][0]:.0f} -> {nl['ramp_kmh'][1]:.0f})"
-             if v is not None else f"{nl['status']}" + (f": {nl['derailment']}" if nl["derailment"] else "")),
+             if v is not None else f"{nl['status']}" + (f": {nl['derailment'] or nl['stopped_early']}"
+                                       if nl["derailment"] or nl["stopped_early"] else "")),
             ("largest wheel lateral force [kN]", f"{nl['max_wheel_lateral_force_kN']:.1f}")]
 
 

@@ -241,7 +241,8 @@ def handler(args: argparse.Namespace) -> int:
     print(f"guiding force over 2 m, largest {max(ts['sum_Y_2m_max_kN']):.1f} kN against Prud'homme's "
           f"limit {ts['limit_kN']:.1f} kN (ratio {ts['ratio']:.3f})")
     print(f"Y/Q largest {data['Y_over_Q_max']:.3f} against Nadal's limit {data['nadal_limit']:.3f}"
-          + (f"; {data['derailment']}" if data["derailment"] else ""))
+          + (f"; {data['derailment']}" if data["derailment"] else "")
+          + (f"; the run ended early: {data['stopped_early']}" if data["stopped_early"] else ""))
     print(f"wrote {path}\nwrote {csv}")
     return 0
 
