@@ -62,3 +62,21 @@ def test_bad_rolling_radius_is_refused_by_name(tmp_path):
     bad.write_text(text.replace("rolling_radius_m = 0.575", "rolling_radius_m = 1.15"))
     with pytest.raises(InputError, match=r"bad.toml: \[wheelset\] rolling_radius_m = 1.15 is outside"):
         load_vehicle(bad)
+
+
+def test_run_default_puts_table27_beside_the_study(tmp_path):
+    """`run`'s vehicle-run (here over 230 m instead of 400): the locomotive at Redl/Zipf on
+    sleepers of 25 and 40 kN/mm ballast; softer ballast moves the sleepers more, as Table 27 says;
+    the rows carry the study's figures beside ours, and the JSON both runs."""
+    from mbs.cli.vehicle_run import run_default
+    from mbs.vehicles import study
+
+    report = run_default(tmp_path, length_m=230.0)
+    data = json.loads((tmp_path / "vehicle-run-redl-zipf.json").read_text())
+    t27 = data["table27"]
+    assert t27["study_sleeper_p95_mm"] == list(study.TABLE27_SLEEPER_P95_MM)
+    soft, stiff = t27["sleeper_p95_mm"]
+    assert soft > stiff > 0.0
+    assert len(data["runs"]) == 2 and all(r["derailment"] is None for r in data["runs"])
+    assert all(r["vehicle"].startswith("Bo'Bo'") for r in data["runs"])
+    assert any("Table 27" in label and "0.35 / 0.19" in value for label, value in report.rows)

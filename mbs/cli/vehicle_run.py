@@ -26,7 +26,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from cadfem.cli.common import add_out_arg, print_table
+from cadfem.cli.common import StageReport, add_out_arg, print_table
 
 NAME = "vehicle-run"
 HELP = ("a vehicle (wheelset, bogie or coach) over a lateral track alignment (ERRI B176 or measured) "
@@ -245,6 +245,71 @@ def handler(args: argparse.Namespace) -> int:
           + (f"; the run ended early: {data['stopped_early']}" if data["stopped_early"] else ""))
     print(f"wrote {path}\nwrote {csv}")
     return 0
+
+
+REDL_ZIPF_FASTENING_KN_MM = 30.0
+"""The fastening's lateral stiffness of `run`'s Redl/Zipf comparison [kN/mm]: assumed (the study's
+simplified linear range is 20-80; its Skl 21 + Zw 687 value is not given)."""
+
+
+def run_default(out: Path, length_m: float = 400.0) -> StageReport:
+    """`run`'s vehicle-run: the built-in Bo'Bo' locomotive at the study's Redl/Zipf site (R 799 m
+    left, cant 157 mm, 120 km/h, ERRI low, ``length_m`` of track) on 60E2 heads on fastenings of an assumed
+    30 kN/mm on sleepers of 25 and 40 kN/mm ballast: Table 27's sleeper displacement and axle-box
+    RMS and the appendix's wheel forces beside ours. The locomotive's suspension is assumed
+    (docs/vehicles.md), so the figures compare in order only."""
+    from cadfem.atomic import write_json
+    from mbs.vehicles import study
+
+    parser = argparse.ArgumentParser(prog=NAME)
+    add_args(parser)
+    site = study.REDL_ZIPF
+    runs = []
+    for k_sl in study.TABLE27_SLEEPER_KN_MM:
+        args = parser.parse_args([
+            "--vehicle", "locomotive-bobo", "--speed-kmh", str(site["speed_kmh"]),
+            "--radius-m", str(site["radius_m"]), "--cant-mm", str(site["cant_mm"]),
+            "--transition-m", "100", "--length-m", str(length_m),
+            "--fastening-lateral-kN-mm", str(REDL_ZIPF_FASTENING_KN_MM),
+            "--sleeper-lateral-kN-mm", str(k_sl)])
+        runs.append(compute(args)[0])
+    ws = [r["wheelsets"] for r in runs]
+    p95 = [max(w["sleeper"]["lateral_p95_mm"] for w in r) for r in ws]
+    box = [r[0]["axle_box_lateral_rms_m_per_s2"] for r in ws]
+    head = [max(r[0]["rail_head"]["lateral_max_mm"]) for r in ws]
+    steady = runs[1]["curve"]["wheelsets"][0]
+    y_q = (abs(steady["Y_mean_kN"][0]), steady["Q_mean_kN"][0], abs(steady["Y_mean_kN"][1]),
+           steady["Q_mean_kN"][1])
+    s1 = study.APPENDIX_FORCES_KN[1]
+    table = {"sleeper_lateral_kN_per_mm": list(study.TABLE27_SLEEPER_KN_MM),
+             "sleeper_p95_mm": p95, "study_sleeper_p95_mm": list(study.TABLE27_SLEEPER_P95_MM),
+             "axle_box_rms_leading_m_per_s2": box,
+             "study_axle_box_rms_m_per_s2": list(study.TABLE27_AXLE_BOX_RMS_M_S2),
+             "leading_outer_rail_head_max_mm": head,
+             "field_rail_head_peak_mm": study.FIELD_RAIL_HEAD_PEAK_MM,
+             "wheelset1_Y_Q_outer_inner_kN": list(y_q), "study_wheelset1_Y_Q_outer_inner_kN":
+                 [abs(v) for v in s1],
+             "note": "the built-in Bo'Bo' locomotive (the study's 1116 figures, its suspension "
+                     "assumed) on an assumed 30 kN/mm fastening without rail roll: the study's "
+                     "locomotive model and fastenings are not published, so the figures compare "
+                     "in order, not as a validation (docs/vehicles.md)"}
+    path = write_json(Path(out) / "vehicle-run-redl-zipf.json", {"table27": table, "runs": runs})
+    def pair(a: Any) -> str:
+        return " / ".join(f"{v:.2f}" for v in a)
+
+    rows = [("Redl/Zipf, loco on 30 kN/mm fastenings: Table 27 sleepers p95 at 25 / 40 kN/mm, ours [mm]",
+             pair(p95)),
+            ("Table 27 sleepers p95: study [mm] (its loco, Zw 687 + Skl 21)",
+             pair(study.TABLE27_SLEEPER_P95_MM)),
+            ("Table 27 leading axle box RMS at 25 / 40 kN/mm [m/s^2]",
+             f"ours {pair(box)}; study {pair(study.TABLE27_AXLE_BOX_RMS_M_S2)}"),
+            ("leading outer rail head max at 25 / 40 kN/mm [mm]",
+             f"ours {pair(head)}; field peak 0.7 (Zw 687) - 1.0 (Zw 1000)"),
+            ("wheelset 1 |Y|, Q outer / inner, steady: ours [kN]",
+             " / ".join(f"{v:.1f}" for v in y_q)),
+            ("wheelset 1 |Y|, Q outer / inner: study (appendix RMS) [kN]",
+             " / ".join(f"{abs(v):.1f}" for v in s1))]
+    return StageReport(stage=NAME, outputs=[path], rows=rows)
 
 
 SWEEP_OUTPUTS = ("axle_box_lateral_rms_max_m_per_s2", "axle_box_lateral_max_m_per_s2",

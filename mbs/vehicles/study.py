@@ -1,0 +1,32 @@
+"""The study's published vehicle-track numbers used for comparison in reports (copied once).
+
+Source: the study text, chapter 4 and section 7.2 (the Redl/Zipf-Voecklamarkt site: radius 799 m,
+cant 160 mm designed and 157 mm on average, 120 km/h, sleepers every 0.6 m, 60E1; the field
+measurement's peaks), Table 27 (the sleepers' lateral support 25 against 40 kN/mm, Zw 687 +
+Skl 21: the axle boxes' average lateral RMS and the sleepers' 95th-percentile displacement) and
+the appendix's wheel-rail forces (RMS, locomotive 1116 at Redl/Zipf, Skl 21 + Zw 1000). All are
+SIMPACK results or measurements for the study's own locomotive 1116, whose suspension is not
+published.
+"""
+
+from __future__ import annotations
+
+REDL_ZIPF = {"radius_m": -799.0, "cant_mm": 157.0, "speed_kmh": 120.0}
+"""The site's curve as the vehicle runs it (a left curve: - radius, docs/conventions.md), its
+average measured cant and the trains' speed."""
+
+FIELD_RAIL_HEAD_PEAK_MM = {"Skl 21 + Zw 1000": 1.0, "Skl 21 + Zw 687": 0.7}
+"""Chapter 4.2: the outer rail head's measured lateral peak under the locomotive (low-pass 100 Hz)."""
+FIELD_SLEEPER_PEAK_MM = 0.2
+"""Chapter 4.2 / Figure 96: the sleepers' measured lateral peak."""
+
+TABLE27_SLEEPER_KN_MM = (25.0, 40.0)
+TABLE27_AXLE_BOX_RMS_M_S2 = (0.98, 1.01)
+TABLE27_SLEEPER_P95_MM = (0.35, 0.19)
+"""Table 27 (Zw 687 + Skl 21): lateral sleeper support [kN/mm] -> average axle-box lateral RMS
+[m/s^2] and the sleepers' largest 95th-percentile lateral displacement [mm]."""
+
+APPENDIX_FORCES_KN = {1: (18.33, 113.56, -12.62, 98.98), 2: (7.37, 112.17, 5.14, 100.0),
+                      3: (16.73, 113.17, -12.37, 99.26), 4: (8.38, 112.10, 5.22, 99.90)}
+"""Appendix, Redl/Zipf, Skl 21 + Zw 1000: wheelset -> (Y, Q) of the outer (right) wheel and
+(Y, Q) of the inner (left) one, RMS over the run [kN], the study's signs."""
