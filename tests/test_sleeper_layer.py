@@ -146,6 +146,8 @@ def test_flanging_on_rail_heads_needs_the_extended_table(s1002_table):
     assert on.derailed is None and on.stopped is None and on.t[-1] == pytest.approx(4.0)
     u_right = on.y - on.rail_head[..., 0]
     assert u_right.min() < lo                              # the extension was used
+    with pytest.raises(InputError, match="extension must lie in 0 .. 20 mm"):
+        _s1002_table(-1e-3)
 
 
 def test_heads_and_sleepers_balance_the_wheels_in_a_curve(s1002_table):

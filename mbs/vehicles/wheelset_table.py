@@ -123,6 +123,8 @@ def wheelset_table(setup: WheelsetOnTrack, axle_load: float,
     material = material or ContactMaterial()
     if not (math.isfinite(axle_load) and axle_load > 0.0):
         raise InputError(f"axle load must be positive, got {axle_load!r} N")
+    if not (math.isfinite(extension) and 0.0 <= extension <= 0.02):
+        raise InputError(f"contact table extension must lie in 0 .. 20 mm, got {extension!r} m")
     half = 0.5 * axle_load
     n = round(y_max / step)
     samples: dict[float, np.ndarray] = {}
@@ -176,8 +178,6 @@ def _extended(setup: WheelsetOnTrack, ys: np.ndarray, vals: np.ndarray,
     above ys[-1] likewise (module docstring); stops where the rigid solve finds no contact."""
     from dataclasses import replace
 
-    if not (math.isfinite(extension) and 0.0 < extension <= 0.02):
-        raise InputError(f"contact table extension must lie in 0 .. 20 mm, got {extension!r} m")
     m = round(extension / step)
     below, above = [], []
     for sign, own, other, edge, rows in ((-1.0, 0, 1, ys[0], below), (1.0, 1, 0, ys[-1], above)):
