@@ -80,3 +80,18 @@ def test_run_default_puts_table27_beside_the_study(tmp_path):
     assert len(data["runs"]) == 2 and all(r["derailment"] is None for r in data["runs"])
     assert all(r["vehicle"].startswith("Bo'Bo'") for r in data["runs"])
     assert any("Table 27" in label and "0.35 / 0.19" in value for label, value in report.rows)
+
+
+def test_locomotive_clears_its_service_speed_with_the_en14363_margin():
+    """The built-in locomotive's linear critical speed on S1002 / 60E1 1:40 at 1435 mm lies above
+    1.1 x the class's 230 km/h (EN 14363's margin; the recipe's yaw damper was chosen for it)."""
+    from mbs.analyses.critical_speed import run_critical_speed
+    from mbs.contact.rails import rail_head
+    from mbs.contact.setup import NO_MOTION, WheelsetOnTrack
+    from mbs.contact.wheels import s1002
+
+    setup = WheelsetOnTrack(s1002(), rail_head("60E1"), gauge=1.435, inclination=40.0,
+                            nominal_radius=load_vehicle("locomotive-bobo").rolling_radius())
+    run = run_critical_speed("locomotive-bobo", "coach", setup, (NO_MOTION, NO_MOTION),
+                             v_min=20 / 3.6, v_max=600 / 3.6, steps=116)
+    assert run.result.speed is not None and run.result.speed * 3.6 > 1.1 * 230.0
