@@ -65,13 +65,14 @@ def test_bad_rolling_radius_is_refused_by_name(tmp_path):
 
 
 def test_run_default_puts_table27_beside_the_study(tmp_path):
-    """`run`'s vehicle-run (here over 230 m instead of 400): the locomotive at Redl/Zipf on
+    """`run`'s vehicle-run (here over 150 m with a 20 m transition, instead of 400 m and 100 m):
+    the locomotive at Redl/Zipf on
     sleepers of 25 and 40 kN/mm ballast; softer ballast moves the sleepers more, as Table 27 says;
     the rows carry the study's figures beside ours, and the JSON both runs."""
     from mbs.cli.vehicle_run import run_default
     from mbs.vehicles import study
 
-    report = run_default(tmp_path, length_m=230.0)
+    report = run_default(tmp_path, length_m=150.0, transition_m=20.0)
     data = json.loads((tmp_path / "vehicle-run-redl-zipf.json").read_text())
     t27 = data["table27"]
     assert t27["study_sleeper_p95_mm"] == list(study.TABLE27_SLEEPER_P95_MM)

@@ -252,9 +252,10 @@ REDL_ZIPF_FASTENING_KN_MM = 30.0
 simplified linear range is 20-80; its Skl 21 + Zw 687 value is not given)."""
 
 
-def run_default(out: Path, length_m: float = 400.0) -> StageReport:
+def run_default(out: Path, length_m: float = 400.0, transition_m: float = 100.0) -> StageReport:
     """`run`'s vehicle-run: the built-in Bo'Bo' locomotive at the study's Redl/Zipf site (R 799 m
-    left, cant 157 mm, 120 km/h, ERRI low, ``length_m`` of track) on 60E2 heads on fastenings of an assumed
+    left, cant 157 mm, 120 km/h, ERRI low, ``length_m`` of track, the curve reached after a
+    ``transition_m`` transition) on 60E2 heads on fastenings of an assumed
     30 kN/mm on sleepers of 25 and 40 kN/mm ballast: Table 27's sleeper displacement and axle-box
     RMS and the appendix's wheel forces beside ours. The locomotive's suspension is assumed
     (docs/vehicles.md), so the figures compare in order only."""
@@ -269,7 +270,7 @@ def run_default(out: Path, length_m: float = 400.0) -> StageReport:
         args = parser.parse_args([
             "--vehicle", "locomotive-bobo", "--speed-kmh", str(site["speed_kmh"]),
             "--radius-m", str(site["radius_m"]), "--cant-mm", str(site["cant_mm"]),
-            "--transition-m", "100", "--length-m", str(length_m),
+            "--transition-m", str(transition_m), "--length-m", str(length_m),
             "--fastening-lateral-kN-mm", str(REDL_ZIPF_FASTENING_KN_MM),
             "--sleeper-lateral-kN-mm", str(k_sl)])
         runs.append(compute(args)[0])
