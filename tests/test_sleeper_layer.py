@@ -70,7 +70,11 @@ def test_lumped_sleepers_are_the_statics_of_two_rails_on_sleepers(k_sleeper, loa
     lumped = _lumped_statics(k_seat, k_sleeper, spacing, loads)
     fe = _two_rails_on_sleepers(k_seat / 10, k_sleeper / 10, spacing / 10, loads)
     np.testing.assert_allclose(lumped, fe, rtol=0.0, atol=2e-3 * np.abs(fe).max())
-    assert np.abs(lumped[2]) > 1e-3 * np.abs(lumped).max() or loads[0] == -loads[1]
+    if loads[0] == -loads[1]:                           # pushed apart: the sleepers stand still
+        assert abs(lumped[2]) < 1e-12 * np.abs(lumped).max()
+        assert abs(fe[2]) < 1e-6 * np.abs(fe).max()
+    else:
+        assert abs(lumped[2]) > 1e-2 * np.abs(lumped).max()
 
 
 def test_lumped_sleepers_limits_and_identities():

@@ -131,7 +131,7 @@ class VehicleRun:
         acc = r.acc[sel]
         names = [b.name for b in self.model.bodies]
         ws = list(self.model.wheelsets)
-        heads = [i for i, b in enumerate(self.model.bodies) if b.kind in TRACK_KINDS]
+        track = [i for i, b in enumerate(self.model.bodies) if b.kind in TRACK_KINDS]
         Y = r.Y[sel]
         yq = np.abs(Y) / r.Q[sel]       # each wheel's Y / Q (Q: W / 2 and a curve's load transfer)
         out = {
@@ -150,7 +150,7 @@ class VehicleRun:
             } for k, w in enumerate(ws)],
             "bodies_lateral_rms_m_per_s2": {names[i]: float(rms(acc[:, i]))
                                              for i in range(len(names))
-                                             if i not in ws and i not in heads},
+                                             if i not in ws and i not in track},
             "nadal_limit": self.nadal,
             "derailment": r.derailed,
             "stopped_early": r.stopped,
@@ -219,7 +219,7 @@ class VehicleRun:
         the secondary suspension's share)."""
         c, r, sel = self.curve, self.run, self.steady
         a = float(c.deficiency(self.speed, np.array([c.full]))[0])
-        mass = sum(b.mass for b in self.model.bodies if b.kind not in TRACK_KINDS)
+        mass = float(self.model.inertial_masses.sum())
         Y = r.Y[sel]
         return {
             "radius_m": c.radius, "cant_mm": c.cant * 1e3, "transition_m": c.transition,

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from cadfem.cli.common import StageReport, add_out_arg, print_table
+from mbs.contact.setup import NOMINAL_RADIUS
 
 NAME = "conicity"
 HELP = ("equivalent conicity (EN 15302) of a wheel/rail pair from its delta-r function: writes "
@@ -25,8 +26,8 @@ METHOD_TEXT = {
 }
 
 
-def add_profile_args(parser: argparse.ArgumentParser, wheel_radius_mm: float | None = 460.0,
-                     wheel_radius_help: str = "default 460") -> None:
+def add_profile_args(parser: argparse.ArgumentParser, wheel_radius_mm: float | None = 1e3 * NOMINAL_RADIUS,
+                     wheel_radius_help: str = f"default {1e3 * NOMINAL_RADIUS:g}") -> None:
     """Wheel / rail / track options shared by the conicity and contact-point stages (the vehicle
     stages leave ``--wheel-radius-mm`` None by default: the vehicle recipe's, or 460)."""
     parser.add_argument("--wheel", default="s1002", metavar="s1002|FILE.csv",

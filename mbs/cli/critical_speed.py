@@ -177,7 +177,8 @@ def nonlinear(args: argparse.Namespace, setup: Any, motions: Any, recipe: Any, r
         "model": "rigid contact tabulated over y (one point per wheel, constant vertical wheel "
                  "loads), creep forces" + (" with spin" if forces.spin else " without spin")
                  + ", linear suspension, " + ("rigid rails" if rails is None else
-                                              "co-running rail heads") + "; RK45",
+                                              "co-running rail heads" + (" on sleepers" if rails.sleepers
+                                                                         else "")) + "; RK45",
     }
 
 

@@ -277,10 +277,11 @@ def run_default(out: Path, length_m: float = 400.0, transition_m: float = 100.0)
     ws = [r["wheelsets"] for r in runs]
     p95 = [max(w["sleeper"]["lateral_p95_mm"] for w in r) for r in ws]
     box = [r[0]["axle_box_lateral_rms_m_per_s2"] for r in ws]
-    head = [max(r[0]["rail_head"]["lateral_max_mm"]) for r in ws]
-    steady = runs[1]["curve"]["wheelsets"][0]
-    y_q = (abs(steady["Y_mean_kN"][0]), steady["Q_mean_kN"][0], abs(steady["Y_mean_kN"][1]),
-           steady["Q_mean_kN"][1])
+    outer = 0 if site["radius_m"] < 0.0 else 1       # a left curve's outer rail is the right one
+    head = [r[0]["rail_head"]["lateral_max_mm"][outer] for r in ws]
+    steady = runs[1]["curve"]["wheelsets"][0]          # on 40 kN/mm ballast
+    y_q = (abs(steady["Y_mean_kN"][outer]), steady["Q_mean_kN"][outer],
+           abs(steady["Y_mean_kN"][1 - outer]), steady["Q_mean_kN"][1 - outer])
     s1 = study.APPENDIX_FORCES_KN[1]
     table = {"sleeper_lateral_kN_per_mm": list(study.TABLE27_SLEEPER_KN_MM),
              "sleeper_p95_mm": p95, "study_sleeper_p95_mm": list(study.TABLE27_SLEEPER_P95_MM),
@@ -295,6 +296,7 @@ def run_default(out: Path, length_m: float = 400.0, transition_m: float = 100.0)
                      "locomotive model and fastenings are not published, so the figures compare "
                      "in order, not as a validation (docs/vehicles.md)"}
     path = write_json(Path(out) / "vehicle-run-redl-zipf.json", {"table27": table, "runs": runs})
+
     def pair(a: Any) -> str:
         return " / ".join(f"{v:.2f}" for v in a)
 
@@ -306,7 +308,7 @@ def run_default(out: Path, length_m: float = 400.0, transition_m: float = 100.0)
              f"ours {pair(box)}; study {pair(study.TABLE27_AXLE_BOX_RMS_M_S2)}"),
             ("leading outer rail head max at 25 / 40 kN/mm [mm]",
              f"ours {pair(head)}; field peak 0.7 (Zw 687) - 1.0 (Zw 1000)"),
-            ("wheelset 1 |Y|, Q outer / inner, steady: ours [kN]",
+            ("wheelset 1 |Y|, Q outer / inner, steady, 40 kN/mm ballast: ours [kN]",
              " / ".join(f"{v:.1f}" for v in y_q)),
             ("wheelset 1 |Y|, Q outer / inner: study (appendix RMS) [kN]",
              " / ".join(f"{abs(v):.1f}" for v in s1))]

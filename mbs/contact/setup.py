@@ -56,6 +56,9 @@ class RailMotion:
 
 NO_MOTION = RailMotion()
 
+NOMINAL_RADIUS = 0.46
+"""The wheel's default nominal rolling radius at the tape circle [m] (the study's r0, 6.2)."""
+
 
 def inclination_angle(n: float) -> float:
     """Tilt angle [rad] of a rail inclination 1:n (``n = 0`` means an upright rail)."""
@@ -86,7 +89,7 @@ class WheelsetOnTrack:
     gauge: float = 1.435
     inclination: float = 40.0
     flange_back_spacing: float = 1.360
-    nominal_radius: float = 0.46
+    nominal_radius: float = NOMINAL_RADIUS
     rail_centre: float | None = None
     gauge_depth: float = GAUGE_DEPTH
     _placement: tuple[float, float, float, float] = field(init=False, repr=False)

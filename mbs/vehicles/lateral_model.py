@@ -154,6 +154,9 @@ class LateralModel:
                     raise InputError(f"lateral model: body {body.name!r} is carried by body {w}, "
                                      "which is not a wheelset")
                 self.load_shares[i, column[w]] += 1.0 / len(body.carried_by)
+        self.inertial_masses = np.array([0.0 if b.kind in TRACK_KINDS else b.mass for b in self.bodies])
+        """(nb,) the masses that feel a curve's inertial force and weigh on the wheels: the
+        vehicle's bodies; zero for the track's (rail heads, sleepers)"""
         self.g_inc, self.h_inc = self._incidence()
         """(ne, n) lateral and yaw incidence rows of the suspension elements"""
         self.k_susp, self.c_susp = self._suspension()
@@ -212,7 +215,7 @@ class LateralModel:
 
         kb, pb = np.asarray(kappa_bodies, dtype=float), np.asarray(phi_bodies, dtype=float)
         f = np.zeros(kb.shape[:-1] + (self.n,))
-        m = np.array([0.0 if b.kind in TRACK_KINDS else b.mass for b in self.bodies])
+        m = self.inertial_masses
         f[..., self.iy] -= m * (speed * speed * kb - GRAVITY * pb)
         k = np.asarray(kappa_elements, dtype=float)
         kd = speed * np.asarray(kappa_rate_elements, dtype=float)
@@ -235,7 +238,7 @@ class LateralModel:
         if not (math.isfinite(half_span) and half_span > 0.0):
             raise InputError(f"load transfer: the half span must be positive, got {half_span!r} m")
         kb, pb = np.asarray(kappa_bodies, dtype=float), np.asarray(phi_bodies, dtype=float)
-        m = np.array([0.0 if b.kind in TRACK_KINDS else b.mass for b in self.bodies])
+        m = self.inertial_masses
         h = np.array([b.height for b in self.bodies])
         moment = -m * h * (speed * speed * kb - GRAVITY * pb)
         return moment @ self.load_shares / (2.0 * half_span)

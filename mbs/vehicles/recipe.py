@@ -41,8 +41,8 @@ BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
 }
 SECTIONS = ("vehicle", "wheelset", "bogie", "carbody", "primary", "secondary")
 ROLLING_RADIUS = ("wheelset", "rolling_radius_m")
-"""Optional: the wheels' nominal rolling radius [m] (0.2 .. 0.7); left out, 0.46 m."""
-DEFAULT_ROLLING_RADIUS = 0.46
+"""Optional: the wheels' nominal rolling radius [m] (0.2 .. 0.7); left out,
+:data:`mbs.contact.setup.NOMINAL_RADIUS`."""
 HEIGHTS = {(section, "centre_height_m"): (0.0, 5.0) for section in ("wheelset", "bogie", "carbody")}
 """Optional: each body's centre of gravity above the rail plane [m], for the quasi-static load
 transfer in curves (all three or none; left out, the wheel loads stay constant)."""
@@ -76,8 +76,11 @@ class VehicleRecipe:
         return float(self.data[section].get("centre_height_m", 0.0)) if self.has_heights else 0.0
 
     def rolling_radius(self) -> float:
-        """The wheels' nominal rolling radius [m]: ``[wheelset] rolling_radius_m``, or 0.46."""
-        return float(self.data["wheelset"].get(ROLLING_RADIUS[1], DEFAULT_ROLLING_RADIUS))
+        """The wheels' nominal rolling radius [m]: ``[wheelset] rolling_radius_m``, or the
+        contact setup's default (0.46)."""
+        from mbs.contact.setup import NOMINAL_RADIUS
+
+        return float(self.data["wheelset"].get(ROLLING_RADIUS[1], NOMINAL_RADIUS))
 
     def axle_load(self) -> float:
         """Static vertical load of one wheelset on the rails [N]: carbody over four axles, each
